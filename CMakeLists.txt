@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+# C is needed by find_package(HDF5 COMPONENTS C).
+project(fdem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FDEM_NATIVE "Tune for the build machine (-march=native)" ON)
+option(FDEM_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(FDEM_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+if(FDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Git revision recorded in every output file (/meta attributes).
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FDEM_GIT_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FDEM_GIT_REVISION)
+  set(FDEM_GIT_REVISION "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(dem)
+add_subdirectory(fem)
+add_subdirectory(coupling)
+add_subdirectory(cases)
+
+if(FDEM_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

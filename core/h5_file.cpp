@@ -1,0 +1,283 @@
+#include "core/h5_file.hpp"
+
+#include <hdf5.h>
+
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace fdem::core {
+namespace {
+
+struct Silence {  // HDF5 prints its own error stack by default; we throw our own messages
+  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const Silence g_silence;
+
+[[noreturn]] void h5fail(const std::string& file, const std::string& what) {
+  throw RunError("HDF5 file " + file + ": " + what);
+}
+
+std::string parent_of(const std::string& p) {
+  const auto k = p.find_last_of('/');
+  return k == 0 || k == std::string::npos ? "/" : p.substr(0, k);
+}
+
+template <typename T>
+hid_t mem_type();
+template <> hid_t mem_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <> hid_t mem_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <> hid_t mem_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <> hid_t mem_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+
+template <typename T>
+void write_impl(hid_t file, const std::string& fname, const std::string& path,
+                std::span<const T> data, const std::vector<std::uint64_t>& dims) {
+  std::vector<hsize_t> d(dims.begin(), dims.end());
+  hsize_t n = 1;
+  for (auto x : d) n *= x;
+  if (n != data.size()) h5fail(fname, path + ": data size does not match the dimensions");
+  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0) H5Ldelete(file, path.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  const hid_t ds = H5Dcreate2(file, path.c_str(), mem_type<T>(), space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  if (ds < 0) {
+    H5Sclose(space);
+    h5fail(fname, "cannot create dataset " + path);
+  }
+  if (n > 0 && H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+    H5Dclose(ds);
+    H5Sclose(space);
+    h5fail(fname, "cannot write dataset " + path);
+  }
+  H5Dclose(ds);
+  H5Sclose(space);
+}
+
+template <typename T>
+std::vector<T> read_impl(hid_t file, const std::string& fname, const std::string& path,
+                         std::vector<std::uint64_t>* dims) {
+  const hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (ds < 0) throw InputError(fname + ": dataset " + path + " not found");
+  const hid_t space = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> d(rank > 0 ? rank : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  hsize_t n = 1;
+  for (auto x : d) n *= x;
+  std::vector<T> out(n);
+  if (n > 0 && H5Dread(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    H5Sclose(space);
+    H5Dclose(ds);
+    throw InputError(fname + ": cannot read dataset " + path);
+  }
+  H5Sclose(space);
+  H5Dclose(ds);
+  if (dims) dims->assign(d.begin(), d.end());
+  return out;
+}
+
+hid_t open_object(hid_t file, const std::string& fname, const std::string& obj) {
+  const hid_t o = H5Oopen(file, obj.c_str(), H5P_DEFAULT);
+  if (o < 0) throw InputError(fname + ": object " + obj + " not found");
+  return o;
+}
+
+}  // namespace
+
+H5File::H5File(const std::string& path, Mode mode) : path_(path) {
+  hid_t f = -1;
+  if (mode == Mode::Create) {
+    f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) h5fail(path, "cannot create the file (does the folder exist and is it writable?)");
+  } else {
+    f = H5Fopen(path.c_str(), mode == Mode::Read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+    if (f < 0) throw InputError(path + ": cannot open as an HDF5 file");
+  }
+  id_ = f;
+}
+
+H5File::~H5File() { close(); }
+H5File::H5File(H5File&& o) noexcept : id_(o.id_), path_(std::move(o.path_)) { o.id_ = -1; }
+H5File& H5File::operator=(H5File&& o) noexcept {
+  if (this != &o) {
+    close();
+    id_ = o.id_;
+    path_ = std::move(o.path_);
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+bool H5File::exists(const std::string& object) const {
+  // Check every link on the way: H5Lexists fails on a missing intermediate group.
+  std::string p;
+  std::size_t start = 1;
+  while (start <= object.size()) {
+    auto k = object.find('/', start);
+    if (k == std::string::npos) k = object.size();
+    p = object.substr(0, k);
+    if (H5Lexists(id_, p.c_str(), H5P_DEFAULT) <= 0) return false;
+    start = k + 1;
+  }
+  return true;
+}
+
+void H5File::ensure_group(const std::string& group) {
+  if (group == "/" || exists(group)) return;
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  const hid_t g = H5Gcreate2(id_, group.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  if (g < 0) h5fail(path_, "cannot create group " + group);
+  H5Gclose(g);
+}
+
+void H5File::write(const std::string& ds, std::span<const double> d, const std::vector<std::uint64_t>& dims) { write_impl(id_, path_, ds, d, dims); }
+void H5File::write(const std::string& ds, std::span<const std::int64_t> d, const std::vector<std::uint64_t>& dims) { write_impl(id_, path_, ds, d, dims); }
+void H5File::write(const std::string& ds, std::span<const std::int32_t> d, const std::vector<std::uint64_t>& dims) { write_impl(id_, path_, ds, d, dims); }
+void H5File::write(const std::string& ds, std::span<const std::uint8_t> d, const std::vector<std::uint64_t>& dims) { write_impl(id_, path_, ds, d, dims); }
+
+void H5File::append(const std::string& path, double value) {
+  hid_t ds;
+  hsize_t n = 0;
+  if (!exists(path)) {
+    ensure_group(parent_of(path));
+    hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 256;
+    const hid_t space = H5Screate_simple(1, &zero, &unlimited);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    ds = H5Dcreate2(id_, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    if (ds < 0) h5fail(path_, "cannot create series " + path);
+  } else {
+    ds = H5Dopen2(id_, path.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(ds);
+    H5Sget_simple_extent_dims(space, &n, nullptr);
+    H5Sclose(space);
+  }
+  hsize_t newsize = n + 1, one = 1;
+  H5Dset_extent(ds, &newsize);
+  const hid_t fspace = H5Dget_space(ds);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &n, nullptr, &one, nullptr);
+  const hid_t mspace = H5Screate_simple(1, &one, nullptr);
+  const herr_t st = H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, &value);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  if (st < 0) h5fail(path_, "cannot append to series " + path);
+}
+
+void H5File::attribute(const std::string& obj, const std::string& name, const std::string& value) {
+  if (!exists(obj)) ensure_group(obj);
+  const hid_t o = open_object(id_, path_, obj);
+  if (H5Aexists(o, name.c_str()) > 0) H5Adelete(o, name.c_str());
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() > 0 ? value.size() : 1);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(o, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  const std::string v = value.empty() ? std::string(1, '\0') : value;
+  H5Awrite(a, type, v.data());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Oclose(o);
+}
+
+void H5File::attribute(const std::string& obj, const std::string& name, double value) {
+  if (!exists(obj)) ensure_group(obj);
+  const hid_t o = open_object(id_, path_, obj);
+  if (H5Aexists(o, name.c_str()) > 0) H5Adelete(o, name.c_str());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(o, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Oclose(o);
+}
+
+void H5File::attribute(const std::string& obj, const std::string& name, std::int64_t value) {
+  if (!exists(obj)) ensure_group(obj);
+  const hid_t o = open_object(id_, path_, obj);
+  if (H5Aexists(o, name.c_str()) > 0) H5Adelete(o, name.c_str());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(o, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_INT64, &value);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Oclose(o);
+}
+
+std::vector<double> H5File::read_doubles(const std::string& ds, std::vector<std::uint64_t>* dims) const {
+  return read_impl<double>(id_, path_, ds, dims);
+}
+std::vector<std::int64_t> H5File::read_ints(const std::string& ds, std::vector<std::uint64_t>* dims) const {
+  return read_impl<std::int64_t>(id_, path_, ds, dims);
+}
+
+std::string H5File::read_string_attribute(const std::string& obj, const std::string& name) const {
+  const hid_t o = open_object(id_, path_, obj);
+  const hid_t a = H5Aopen(o, name.c_str(), H5P_DEFAULT);
+  if (a < 0) {
+    H5Oclose(o);
+    throw InputError(path_ + ": attribute " + obj + "@" + name + " not found");
+  }
+  const hid_t type = H5Aget_type(a);
+  const std::size_t size = H5Tget_size(type);
+  std::string s(size, '\0');
+  const hid_t mt = H5Tcopy(H5T_C_S1);
+  H5Tset_size(mt, size);
+  H5Aread(a, mt, s.data());
+  H5Tclose(mt);
+  H5Tclose(type);
+  H5Aclose(a);
+  H5Oclose(o);
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+double H5File::read_double_attribute(const std::string& obj, const std::string& name) const {
+  const hid_t o = open_object(id_, path_, obj);
+  const hid_t a = H5Aopen(o, name.c_str(), H5P_DEFAULT);
+  if (a < 0) {
+    H5Oclose(o);
+    throw InputError(path_ + ": attribute " + obj + "@" + name + " not found");
+  }
+  double v = 0;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(a);
+  H5Oclose(o);
+  return v;
+}
+
+std::vector<std::string> H5File::list(const std::string& group) const {
+  std::vector<std::string> names;
+  const hid_t g = H5Gopen2(id_, group.c_str(), H5P_DEFAULT);
+  if (g < 0) return names;
+  H5G_info_t info;
+  H5Gget_info(g, &info);
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string s(static_cast<std::size_t>(len), '\0');
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), len + 1, H5P_DEFAULT);
+    names.push_back(s);
+  }
+  H5Gclose(g);
+  return names;
+}
+
+void H5File::flush() {
+  if (id_ >= 0) H5Fflush(id_, H5F_SCOPE_GLOBAL);
+}
+
+void H5File::close() {
+  if (id_ >= 0) {
+    H5Fclose(id_);
+    id_ = -1;
+  }
+}
+
+}  // namespace fdem::core

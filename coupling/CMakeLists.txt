@@ -1,0 +1,1 @@
+# coupling: filled by the surface-coupling and FE2 issues

@@ -1,0 +1,1 @@
+# the dem library: see DESIGN.md §2

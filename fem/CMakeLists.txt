@@ -1,0 +1,1 @@
+# the fem library: see DESIGN.md §3
