@@ -1,6 +1,6 @@
 #pragma once
 // Vocabulary types used by every folder (DESIGN.md §1).
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 namespace fdem {
 

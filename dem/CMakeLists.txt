@@ -1,1 +1,7 @@
-# the dem library: see DESIGN.md §2
+# The DEM core (DESIGN.md §2); depends on core only.
+add_library(fdem_dem
+  particles.cpp
+  pair_list.cpp
+  neighbor_search.cpp
+  dem_system.cpp)
+target_link_libraries(fdem_dem PUBLIC fdem_core)

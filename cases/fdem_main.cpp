@@ -1,0 +1,131 @@
+// The `fdem` command line: run a case, run a benchmark, print the case-file reference.
+#include <omp.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cases/run_options.hpp"
+#include "core/error.hpp"
+#include "core/interrupt.hpp"
+
+namespace {
+
+const char* kHelp =
+    "fdem - coupled FEM x DEM simulator (2D)\n"
+    "\n"
+    "usage:\n"
+    "  fdem run CASE.json [--out DIR] [--threads N] [--restart FILE] [--quiet]\n"
+    "      Runs a case file. The kind of run follows from its sections: \"particles\"\n"
+    "      (DEM), \"mesh\" (FE). Output: DIR/run.h5 (+ run.xmf for ParaView).\n"
+    "  fdem bench dem [--particles 10000|100000] [--threads N]   DEM bed benchmark\n"
+    "  fdem bench fem [--threads N]                             FE benchmark\n"
+    "  fdem describe [dem|fem]   Prints every case-file parameter (markdown)\n"
+    "  fdem --help | fdem run --help | fdem bench --help\n";
+
+const char* kRunHelp =
+    "usage: fdem run CASE.json [--out DIR] [--threads N] [--restart FILE] [--quiet]\n"
+    "  --out DIR      output folder (default: out/<case name>); created if missing\n"
+    "  --threads N    OpenMP threads (default: 1); results do not depend on N\n"
+    "  --restart FILE continue from a checkpoint (FE2 runs)\n"
+    "  --quiet        no progress lines\n"
+    "A case file is JSON with comments; `fdem describe` lists every section and key.\n"
+    "Exit codes: 0 done, 1 bad input (nothing run), 2 run failed (output kept valid),\n"
+    "130 interrupted (output kept valid).\n";
+
+int run(int argc, char** argv) {
+  using fdem::cases::RunOptions;
+  if (argc < 1 || !std::strcmp(argv[0], "--help") || !std::strcmp(argv[0], "-h")) {
+    std::fputs(kRunHelp, stdout);
+    return argc < 1 ? 1 : 0;
+  }
+  RunOptions o;
+  o.case_path = argv[0];
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) throw fdem::InputError("fdem run: " + a + " needs a value");
+      return argv[++k];
+    };
+    if (a == "--out") o.out_dir = next();
+    else if (a == "--threads") {
+      const std::string v = next();
+      try { o.threads = std::stoi(v); } catch (...) { o.threads = 0; }
+      if (o.threads < 1 || o.threads > 1024)
+        throw fdem::InputError("fdem run: --threads must be an integer in [1, 1024], got " + v);
+    } else if (a == "--restart") o.restart = next();
+    else if (a == "--quiet") o.progress = false;
+    else throw fdem::InputError("fdem run: unknown option " + a + " (see fdem run --help)");
+  }
+  const fdem::core::Json root = fdem::core::load_json_file(o.case_path);
+  {
+    std::ifstream in(o.case_path);
+    std::stringstream b;
+    b << in.rdbuf();
+    o.case_text = b.str();
+  }
+  if (!root.is_object()) throw fdem::InputError(o.case_path + ": $: a case file is a JSON object");
+  if (o.out_dir.empty())
+    o.out_dir = "out/" + std::filesystem::path(o.case_path).parent_path().filename().string();
+  omp_set_num_threads(o.threads);
+  fdem::core::install_interrupt_handler();
+  if (root.contains("mesh")) {
+#ifdef FDEM_WITH_FEM
+    return fdem::cases::run_fem_case(root, o);
+#else
+    throw fdem::InputError(o.case_path + ": $.mesh: this build has no FE module");
+#endif
+  }
+  if (root.contains("particles")) return fdem::cases::run_dem_case(root, o);
+  throw fdem::InputError(o.case_path +
+                         ": $: a case needs a \"particles\" (DEM) or \"mesh\" (FE) section");
+}
+
+int describe(int argc, char** argv) {
+  const std::string what = argc > 0 ? argv[0] : "all";
+  std::string out;
+  if (what == "dem" || what == "all") out += "## DEM case files\n\n" + fdem::cases::describe_dem_case();
+#ifdef FDEM_WITH_FEM
+  if (what == "fem" || what == "all") out += "\n## FE case files\n\n" + fdem::cases::describe_fem_case();
+#endif
+  if (out.empty()) throw fdem::InputError("fdem describe: unknown kind " + what + " (dem, fem)");
+  std::fputs(out.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+      std::fputs(kHelp, stdout);
+      return argc < 2 ? 1 : 0;
+    }
+    const std::string cmd = argv[1];
+    if (cmd == "run") return run(argc - 2, argv + 2);
+    if (cmd == "describe") return describe(argc - 2, argv + 2);
+    if (cmd == "bench") {
+      const std::string what = argc > 2 ? argv[2] : "--help";
+      if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
+#ifdef FDEM_WITH_FEM
+      if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
+#endif
+      std::fputs("usage: fdem bench dem|fem [options]   (fdem bench dem --help)\n", stdout);
+      return what == "--help" ? 0 : 1;
+    }
+    std::fprintf(stderr, "fdem: unknown command '%s'\n%s", cmd.c_str(), kHelp);
+    return 1;
+  } catch (const fdem::InputError& e) {
+    std::fprintf(stderr, "fdem: error: %s\n", e.what());
+    return 1;
+  } catch (const fdem::RunError& e) {
+    std::fprintf(stderr, "fdem: run failed: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fdem: error: %s\n", e.what());
+    return 2;
+  }
+}

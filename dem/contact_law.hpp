@@ -1,0 +1,150 @@
+#pragma once
+// The disk-disk (and disk-wall) contact law, DESIGN.md §2, seed eq. 3-5:
+//   normal      f_n = k_n delta - c_n v_n                       (repulsive positive)
+//   tangential  u_t += v_t dt,  f_t = -(k_t u_t + c_t v_t),  |f_t| <= mu |f_n|
+//   cohesion    a bonded contact holds f_n >= -b_n and |f_t| <= b_t + mu max(f_n, 0);
+//               exceeding either breaks the bond for good
+//   rolling     theta_r += (omega_j - omega_i) dt,  m_r = -k_r theta_r,  |m_r| <= mu_r r_eff |f_n|
+// Forces act on j (minus on i); n points from i to j, t = (-n_y, n_x).
+// The kernel is a small inline function on a kinematics struct (no virtual call per
+// contact); the law's pieces are chosen by the fields of ContactParams.
+#include <cmath>
+#include <cstdint>
+
+namespace fdem::dem {
+
+enum class Damping : std::uint8_t {
+  None,
+  Restitution,       // c_n = 2 zeta sqrt(m_eff k_n), zeta from the restitution coefficient
+  MassProportional,  // c_n = m_eff gamma_n, c_t = m_eff gamma_t (LAMMPS gran/hooke/history)
+};
+
+struct ContactParams {
+  double kn = 0;  // normal stiffness (N/m per unit thickness)
+  double kt = 0;  // tangential stiffness (N/m)
+  double mu = 0;  // Coulomb friction coefficient
+  Damping damping = Damping::None;
+  double restitution = 1.0;  // with Damping::Restitution, in (0, 1]
+  double gamma_n = 0.0;      // with Damping::MassProportional (1/s)
+  double gamma_t = 0.0;      // with Damping::MassProportional (1/s)
+  // Unbonded contacts carry no tension: f_n is clipped at 0 (off in the LAMMPS benchmark).
+  bool no_tension = true;
+  double kr = 0.0;    // rolling stiffness (N m / rad); 0 disables rolling resistance
+  double mu_r = 0.0;  // rolling friction coefficient
+  double bond_normal_strength = 0.0;  // b_n (N per unit thickness)
+  double bond_shear_strength = 0.0;   // b_t (N per unit thickness)
+
+  // zeta = -ln e / sqrt(pi^2 + ln^2 e)
+  double damping_ratio() const {
+    if (damping != Damping::Restitution || restitution >= 1.0) return 0.0;
+    const double l = std::log(restitution);
+    return -l / std::sqrt(3.14159265358979323846 * 3.14159265358979323846 + l * l);
+  }
+};
+
+// History of one contact (kept across neighbour rebuilds, keyed by the particle pair).
+struct ContactState {
+  double ut = 0.0;       // elastic tangential displacement along t (m)
+  double theta_r = 0.0;  // elastic relative rotation (rad)
+  std::uint8_t bonded = 0;
+};
+
+struct ContactKinematics {
+  double delta;  // overlap r_i + r_j - d (negative: gap)
+  double vn;     // (v_j - v_i) . n, separation rate
+  double vt;     // sliding velocity of j relative to i along t
+  double wrel;   // omega_j - omega_i
+  double m_eff;
+  double r_eff;
+};
+
+struct ContactForce {
+  double fn = 0, ft = 0, mr = 0;  // on j, along n and t; rolling moment on j
+  // energy dissipated during this step (J per unit thickness), filled when asked for
+  double d_friction = 0, d_viscous = 0, d_rolling = 0, d_bond = 0;
+  bool broke = false;
+};
+
+// Precomputed per-law constants, so the kernel does no log/sqrt of parameters.
+struct ContactLaw {
+  ContactParams p;
+  double zeta2 = 0;  // 2 zeta, for c_n = 2 zeta sqrt(m_eff k_n)
+  explicit ContactLaw(const ContactParams& params = {}) : p(params), zeta2(2 * params.damping_ratio()) {}
+
+  template <bool Energy>
+  inline ContactForce force(const ContactKinematics& k, ContactState& s, double dt) const {
+    ContactForce out;
+    if (!s.bonded && k.delta <= 0.0) {  // open contact: history is forgotten
+      s.ut = 0.0;
+      s.theta_r = 0.0;
+      return out;
+    }
+    double cn = 0.0, ct = 0.0;
+    if (p.damping == Damping::Restitution) {
+      cn = zeta2 * std::sqrt(k.m_eff * p.kn);
+    } else if (p.damping == Damping::MassProportional) {
+      cn = k.m_eff * p.gamma_n;
+      ct = k.m_eff * p.gamma_t;
+    }
+    const double fn_el = p.kn * k.delta;
+    double fn = fn_el - cn * k.vn;
+    const double ut_trial = s.ut + k.vt * dt;
+    double ft = -(p.kt * ut_trial + ct * k.vt);
+    bool capped_by_friction = true;
+    if (s.bonded) {
+      const double shear_limit = p.bond_shear_strength + p.mu * std::fmax(fn, 0.0);
+      if (fn_el < -p.bond_normal_strength || std::fabs(ft) > shear_limit) {
+        s.bonded = 0;
+        out.broke = true;
+        if (k.delta <= 0.0) {  // broken in tension: the stored spring energy is released
+          if constexpr (Energy)
+            out.d_bond = 0.5 * p.kn * k.delta * k.delta + 0.5 * p.kt * s.ut * s.ut +
+                         (p.kr > 0 ? 0.5 * p.kr * s.theta_r * s.theta_r : 0.0);
+          s.ut = 0.0;
+          s.theta_r = 0.0;
+          return out;
+        }
+      } else {
+        capped_by_friction = false;
+      }
+    }
+    if (!s.bonded && p.no_tension && fn < 0.0) fn = 0.0;
+    s.ut = ut_trial;
+    if (capped_by_friction) {
+      const double limit = p.mu * std::fabs(fn);
+      if (std::fabs(ft) > limit) {  // Coulomb slip: scale back, reset u_t consistently
+        const double ft_new = std::copysign(limit, ft);
+        s.ut = -(ft_new + ct * k.vt) / p.kt;
+        if constexpr (Energy) out.d_friction = limit * std::fabs(ut_trial - s.ut);
+        ft = ft_new;
+      }
+    }
+    if constexpr (Energy) out.d_viscous = (cn * k.vn * k.vn + ct * k.vt * k.vt) * dt;
+    if (p.kr > 0.0) {
+      const double th_trial = s.theta_r + k.wrel * dt;
+      double mr = -p.kr * th_trial;
+      const double limit = p.mu_r * k.r_eff * std::fabs(fn);
+      s.theta_r = th_trial;
+      if (std::fabs(mr) > limit) {
+        mr = std::copysign(limit, mr);
+        s.theta_r = -mr / p.kr;
+        if constexpr (Energy) out.d_rolling = limit * std::fabs(th_trial - s.theta_r);
+      }
+      out.mr = mr;
+    }
+    out.fn = fn;
+    out.ft = ft;
+    return out;
+  }
+
+  // Elastic energy stored in a contact (J per unit thickness).
+  double elastic_energy(double delta, const ContactState& s) const {
+    double e = 0.0;
+    if (s.bonded || delta > 0.0) e += 0.5 * p.kn * delta * delta;
+    e += 0.5 * p.kt * s.ut * s.ut;
+    if (p.kr > 0.0) e += 0.5 * p.kr * s.theta_r * s.theta_r;
+    return e;
+  }
+};
+
+}  // namespace fdem::dem

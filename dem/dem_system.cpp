@@ -1,0 +1,634 @@
+#include "dem/dem_system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "dem/neighbor_search.hpp"
+
+namespace fdem::dem {
+namespace {
+
+constexpr int kPairStride = 9;  // friction, viscous, rolling, bond, sxx, sxy, syx, syy, broken
+
+int n_blocks(std::size_t n) { return static_cast<int>((n + kBlock - 1) / kBlock); }
+
+// Closest point of wall w to (x, y): returns the squared distance and the vector d from the
+// wall point to the centre.
+inline double wall_offset(const Wall& w, double x, double y, double& dx, double& dy) {
+  const double ex = w.b.x() - w.a.x(), ey = w.b.y() - w.a.y();
+  const double px = x - w.a.x(), py = y - w.a.y();
+  double s = (px * ex + py * ey) / (ex * ex + ey * ey);
+  if (!w.infinite) s = std::clamp(s, 0.0, 1.0);
+  dx = px - s * ex;
+  dy = py - s * ey;
+  return dx * dx + dy * dy;
+}
+
+}  // namespace
+
+double DemSystem::stable_time_step() const {
+  // Two equal disks on a spring oscillate at omega = sqrt(2k/m); a dense packing raises the
+  // highest frequency to about sqrt(8k/m) (several contacts, rotation through k_t), whose
+  // central-difference limit 2/omega is 0.7 sqrt(m/k). We allow 0.3 sqrt(m_min/k_max):
+  // a safety factor of about 2 on that, in the range DESIGN.md §2 recommends (0.1-0.2 typical).
+  double kmax = std::max(law.p.kn, law.p.kt);
+  if (!walls.empty()) kmax = std::max({kmax, wall_law.p.kn, wall_law.p.kt});
+  double mmin = particles.m.empty() ? 0.0 : *std::min_element(particles.m.begin(), particles.m.end());
+  return kmax > 0 ? 0.3 * std::sqrt(mmin / kmax) : 0.0;
+}
+
+void DemSystem::prepare() {
+  const std::size_t n = particles.size();
+  if (n == 0) throw InputError("the model has no particles");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(particles.r[i] > 0) || !(particles.m[i] > 0) || !std::isfinite(particles.x[i]) ||
+        !std::isfinite(particles.y[i]))
+      throw InputError("particle " + std::to_string(particles.id[i]) +
+                       ": radius and mass must be > 0 and the position finite");
+  }
+  if (!(law.p.kn > 0)) throw InputError("contact normal stiffness kn must be > 0");
+  if (!(law.p.kt >= 0)) throw InputError("contact tangential stiffness kt must be >= 0");
+  if (!(dt > 0)) throw InputError("time step must be > 0");
+  const double dt_max = stable_time_step();
+  if (dt > dt_max)
+    throw InputError("time step " + std::to_string(dt) + " s is above the stable limit " +
+                     std::to_string(dt_max) + " s (0.3 sqrt(m_min / k_max))");
+  if (!(skin > 0)) throw InputError("neighbour skin must be > 0");
+  if (!(local_damping >= 0 && local_damping < 1))
+    throw InputError("local damping must be in [0, 1)");
+  if (boundary == Boundary::Periodic) {
+    if (!walls.empty()) throw InputError("walls cannot be used inside a periodic cell");
+    if (gravity.squaredNorm() > 0) throw InputError("gravity cannot be used in a periodic cell");
+    if (!(cell.h.determinant() > 0)) throw InputError("periodic cell matrix must have a positive determinant");
+    cell.set_h(cell.h);
+  }
+  if (boundary == Boundary::PeriodicX && !(cell.h(0, 0) > 0))
+    throw InputError("periodic-x width must be > 0");
+  for (std::size_t a = 0; a < walls.size(); ++a) {
+    const Wall& w = walls[a];
+    if (!((w.b - w.a).norm() > 0)) throw InputError("wall " + w.name + ": end points coincide");
+    for (std::size_t b = 0; b < a; ++b) {
+      // Collinear walls that share a stretch would push the same disks twice.
+      const Wall& v = walls[b];
+      const Vec2 e = (w.b - w.a).normalized();
+      auto off = [&](const Vec2& p) { return std::abs(e.x() * (p - w.a).y() - e.y() * (p - w.a).x()); };
+      const double tol = 1e-9 * std::max(1.0, (w.b - w.a).norm());
+      if (off(v.a) < tol && off(v.b) < tol) {
+        double s0 = (v.a - w.a).dot(e), s1 = (v.b - w.a).dot(e);
+        if (s0 > s1) std::swap(s0, s1);
+        const double len = (w.b - w.a).norm();
+        const bool overlap = w.infinite || v.infinite || (s1 > tol && s0 < len - tol);
+        if (overlap)
+          throw InputError("walls " + v.name + " and " + w.name + " overlap (collinear and sharing a stretch)");
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double dx, dy;
+      const double d2 = wall_offset(w, particles.x[i], particles.y[i], dx, dy);
+      if (d2 < 0.25 * particles.r[i] * particles.r[i])
+        throw InputError("particle " + std::to_string(particles.id[i]) + " penetrates wall " +
+                         w.name + " by more than half its radius at the start");
+    }
+  }
+  wall_state_.assign(walls.size() * n, ContactState{});
+  funbal_.assign(n, 0.0);
+  partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 1), 0.0);
+  ledger_ = EnergyLedger{};
+  pairs_ = PairList{};
+  rebuild();
+  compute_forces(false);
+  prepared_ = true;
+  const EnergyLedger e = energies();
+  initial_energy_ = e.kinetic + e.elastic;
+}
+
+void DemSystem::rebuild() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  // 1. Wrap into the periodic domain (positions are left unwrapped between rebuilds).
+  if (boundary == Boundary::PeriodicX) {
+    const double w = cell.h(0, 0);
+    for (std::size_t i = 0; i < n; ++i) p.x[i] -= w * std::floor(p.x[i] / w);
+  } else if (boundary == Boundary::Periodic) {
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec2 s = cell.hinv * Vec2(p.x[i], p.y[i]);
+      s.x() -= std::floor(s.x());
+      s.y() -= std::floor(s.y());
+      const Vec2 x = cell.h * s;
+      p.x[i] = x.x();
+      p.y[i] = x.y();
+    }
+  }
+  const double rmax = *std::max_element(p.r.begin(), p.r.end());
+  const BinGrid grid = make_bin_grid(p, boundary, cell, 2 * rmax + skin);
+  bin_particles(p, grid, bin_);
+
+  // 2. Reorder by bin for locality; old -> new index map for the history.
+  std::vector<std::int32_t> new_index(n);
+  for (std::size_t i = 0; i < n; ++i) new_index[i] = static_cast<std::int32_t>(i);
+  if (reorder) {
+    const auto perm = order_by_bin(bin_, grid.nx * grid.ny);
+    p.permute(perm);
+    std::vector<std::int32_t> nb(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      new_index[perm[k]] = static_cast<std::int32_t>(k);
+      nb[k] = bin_[perm[k]];
+    }
+    bin_.swap(nb);
+    if (!wall_state_.empty()) {
+      std::vector<ContactState> ws(wall_state_.size());
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        for (std::size_t k = 0; k < n; ++k) ws[w * n + k] = wall_state_[w * n + perm[k]];
+      wall_state_.swap(ws);
+    }
+  }
+
+  // 3. New list; bonded pairs are kept whatever their distance.
+  PairList old = std::move(pairs_);
+  pairs_ = PairList{};
+  std::vector<std::vector<std::int32_t>> forced;
+  bool any_bond = false;
+  for (const auto& s : old.state) any_bond |= s.bonded != 0;
+  if (any_bond) {
+    forced.resize(n);
+    for (std::size_t i = 0; i + 1 < old.start.size(); ++i)
+      for (std::int32_t q = old.start[i]; q < old.start[i + 1]; ++q)
+        if (old.state[q].bonded) {
+          const auto a = new_index[i], b = new_index[old.j[q]];
+          forced[std::min(a, b)].push_back(std::max(a, b));
+        }
+  }
+  build_pairs(p, grid, bin_, boundary, cell, skin, forced, pairs_);
+  pairs_.state.assign(pairs_.size(), ContactState{});
+
+  // 4. Carry the history of every pair that has one.
+  for (std::size_t i = 0; i + 1 < old.start.size(); ++i)
+    for (std::int32_t q = old.start[i]; q < old.start[i + 1]; ++q) {
+      const ContactState& s = old.state[q];
+      if (s.ut == 0.0 && s.theta_r == 0.0 && !s.bonded) continue;
+      const auto a = new_index[i], b = new_index[old.j[q]];
+      const auto k = pairs_.find(std::min(a, b), std::max(a, b));
+      if (k < 0) continue;  // out of range: the contact is open and its history void
+      // If reordering swapped the roles of i and j, n and t flip: the sliding velocity and
+      // so u_t are unchanged, the relative rotation theta_r changes sign.
+      ContactState t = s;
+      if (a > b) t.theta_r = -s.theta_r;
+      pairs_.state[k] = t;
+    }
+  pairs_.resize_results();
+  xref_ = p.x;
+  yref_ = p.y;
+  href_ = cell.h;
+  ++rebuilds_;
+  rebuild_requested_ = false;
+}
+
+Vec2 DemSystem::branch(std::size_t q, std::int32_t i) const {
+  const auto j = pairs_.j[q];
+  Vec2 d(particles.x[j] - particles.x[i], particles.y[j] - particles.y[i]);
+  if (boundary != Boundary::Open) d += cell.h * Vec2(pairs_.sx[q], pairs_.sy[q]);
+  return d;
+}
+
+template <Boundary B, bool Energy, bool Stress>
+void DemSystem::pair_forces() {
+  const Particles& p = particles;
+  const std::size_t n = p.size();
+  const int nb = n_blocks(n);
+  const double* __restrict px = p.x.data();
+  const double* __restrict py = p.y.data();
+  const double* __restrict pvx = p.vx.data();
+  const double* __restrict pvy = p.vy.data();
+  const double* __restrict pw = p.omega.data();
+  const double* __restrict pr = p.r.data();
+  const double* __restrict pm = p.m.data();
+  const std::int32_t* __restrict start = pairs_.start.data();
+  const std::int32_t* __restrict pj = pairs_.j.data();
+  const std::int8_t* __restrict psx = pairs_.sx.data();
+  const std::int8_t* __restrict psy = pairs_.sy.data();
+  ContactState* __restrict st = pairs_.state.data();
+  double* __restrict ofx = pairs_.fx.data();
+  double* __restrict ofy = pairs_.fy.data();
+  double* __restrict oti = pairs_.ti.data();
+  double* __restrict otj = pairs_.tj.data();
+  const Mat2 h = cell.h, L = cell.L;
+  const double step = dt;
+  const ContactLaw& lw = law;
+  double* part = partial_.data();
+
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    double acc[kPairStride] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
+    for (int i = b * kBlock; i < i_end; ++i) {
+      const double xi = px[i], yi = py[i], ri = pr[i], mi = pm[i];
+      const double vxi = pvx[i], vyi = pvy[i], wi = pw[i];
+      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+        const std::int32_t j = pj[q];
+        double dx = px[j] - xi, dy = py[j] - yi;
+        if constexpr (B == Boundary::PeriodicX) {
+          dx += psx[q] * h(0, 0);
+        } else if constexpr (B == Boundary::Periodic) {
+          dx += psx[q] * h(0, 0) + psy[q] * h(0, 1);
+          dy += psx[q] * h(1, 0) + psy[q] * h(1, 1);
+        }
+        const double rs = ri + pr[j];
+        const double d2 = dx * dx + dy * dy;
+        ContactState& s = st[q];
+        if (d2 >= rs * rs && !s.bonded) {  // open: the common case for a Verlet list
+          s.ut = 0.0;
+          s.theta_r = 0.0;
+          ofx[q] = ofy[q] = oti[q] = otj[q] = 0.0;
+          continue;
+        }
+        const double d = std::sqrt(d2);
+        const double inv = 1.0 / d;
+        const double nx = dx * inv, ny = dy * inv;
+        double dvx = pvx[j] - vxi, dvy = pvy[j] - vyi;
+        if constexpr (B == Boundary::Periodic) {  // affine part of the relative velocity: L l
+          dvx += L(0, 0) * dx + L(0, 1) * dy;
+          dvy += L(1, 0) * dx + L(1, 1) * dy;
+        }
+        const double rj = pr[j], mj = pm[j];
+        ContactKinematics k;
+        k.delta = rs - d;
+        k.vn = dvx * nx + dvy * ny;
+        k.vt = -dvx * ny + dvy * nx - (wi * ri + pw[j] * rj);
+        k.wrel = pw[j] - wi;
+        k.m_eff = mi * mj / (mi + mj);
+        k.r_eff = ri * rj / rs;
+        const ContactForce f = lw.force<Energy>(k, s, step);
+        const double fx = f.fn * nx - f.ft * ny;
+        const double fy = f.fn * ny + f.ft * nx;
+        ofx[q] = fx;
+        ofy[q] = fy;
+        oti[q] = -ri * f.ft - f.mr;
+        otj[q] = -rj * f.ft + f.mr;
+        if constexpr (Energy) {
+          acc[0] += f.d_friction;
+          acc[1] += f.d_viscous;
+          acc[2] += f.d_rolling;
+          acc[3] += f.d_bond;
+        }
+        if constexpr (Stress) {
+          acc[4] += fx * dx;
+          acc[5] += fx * dy;
+          acc[6] += fy * dx;
+          acc[7] += fy * dy;
+        }
+        if (f.broke) acc[8] += 1.0;
+      }
+    }
+    for (int k = 0; k < kPairStride; ++k) part[b * kPairStride + k] = acc[k];
+  }
+  // Fixed-order sums over blocks.
+  double tot[kPairStride] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  for (int b = 0; b < nb; ++b)
+    for (int k = 0; k < kPairStride; ++k) tot[k] += part[b * kPairStride + k];
+  if constexpr (Energy) {
+    ledger_.dissipated_friction += tot[0];
+    ledger_.dissipated_viscous += tot[1];
+    ledger_.dissipated_rolling += tot[2];
+    ledger_.dissipated_bonds += tot[3];
+  }
+  if constexpr (Stress) {
+    const double a = cell.area();
+    // sigma = -(1/A) sum f (x) l   (f on j, l = x_j - x_i): compression negative
+    stress_ << -tot[4] / a, -tot[5] / a, -tot[6] / a, -tot[7] / a;
+  }
+  broken_bonds_ += static_cast<std::int64_t>(tot[8]);
+}
+
+template <bool Energy>
+void DemSystem::gather_and_kick(bool kick) {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  const int nb = n_blocks(n);
+  const std::size_t nw = walls.size();
+  const std::int32_t* __restrict start = pairs_.start.data();
+  const std::int32_t* __restrict rstart = pairs_.rstart.data();
+  const std::int32_t* __restrict rpair = pairs_.rpair.data();
+  const double* __restrict qfx = pairs_.fx.data();
+  const double* __restrict qfy = pairs_.fy.data();
+  const double* __restrict qti = pairs_.ti.data();
+  const double* __restrict qtj = pairs_.tj.data();
+  double* __restrict fx = p.fx.data();
+  double* __restrict fy = p.fy.data();
+  double* __restrict tq = p.t.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict w = p.omega.data();
+  const double* __restrict im = p.inv_m.data();
+  const double* __restrict iI = p.inv_I.data();
+  const double* __restrict m = p.m.data();
+  const double gx = gravity.x(), gy = gravity.y();
+  const double hdt = 0.5 * dt;
+  const double alpha = local_damping;
+  const std::size_t stride = 3 * nw + 1;
+  double* part = partial_.data();
+  const Wall* wl = walls.data();
+  ContactState* ws = wall_state_.data();
+  const ContactLaw& wlaw = wall_law;
+  const double step = dt;
+
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    double* acc = part + b * stride;
+    for (std::size_t k = 0; k < stride; ++k) acc[k] = 0.0;
+    const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
+    for (int i = b * kBlock; i < i_end; ++i) {
+      double Fx = 0, Fy = 0, T = 0;
+      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+        Fx -= qfx[q];
+        Fy -= qfy[q];
+        T += qti[q];
+      }
+      for (std::int32_t k = rstart[i]; k < rstart[i + 1]; ++k) {
+        const std::int32_t q = rpair[k];
+        Fx += qfx[q];
+        Fy += qfy[q];
+        T += qtj[q];
+      }
+      for (std::size_t iw = 0; iw < nw; ++iw) {
+        double dx, dy;
+        const double d2 = wall_offset(wl[iw], p.x[i], p.y[i], dx, dy);
+        ContactState& s = ws[iw * n + i];
+        const double ri = p.r[i];
+        if (d2 >= ri * ri) {
+          s.ut = 0.0;
+          s.theta_r = 0.0;
+          continue;
+        }
+        double nx, ny;
+        const double d = std::sqrt(d2);
+        if (d > 0) {
+          nx = dx / d;
+          ny = dy / d;
+        } else {
+          const Vec2 wn = wl[iw].normal();
+          nx = wn.x();
+          ny = wn.y();
+        }
+        const double dvx = vx[i] - wl[iw].velocity.x(), dvy = vy[i] - wl[iw].velocity.y();
+        ContactKinematics k;
+        k.delta = ri - d;
+        k.vn = dvx * nx + dvy * ny;
+        k.vt = -dvx * ny + dvy * nx - w[i] * ri;
+        k.wrel = w[i];
+        k.m_eff = m[i];
+        k.r_eff = ri;
+        const ContactForce f = wlaw.force<Energy>(k, s, step);
+        const double cfx = f.fn * nx - f.ft * ny, cfy = f.fn * ny + f.ft * nx;
+        Fx += cfx;
+        Fy += cfy;
+        T += -ri * f.ft + f.mr;
+        acc[3 * iw] += cfx;
+        acc[3 * iw + 1] += cfy;
+        if constexpr (Energy)
+          acc[3 * iw + 2] += f.d_friction + f.d_viscous + f.d_rolling + f.d_bond;
+      }
+      Fx += m[i] * gx;
+      Fy += m[i] * gy;
+      funbal_[i] = std::sqrt(Fx * Fx + Fy * Fy);
+      if (alpha > 0) {  // Cundall: F - alpha |F| sign(v), per component
+        const double dFx = alpha * std::fabs(Fx), dFy = alpha * std::fabs(Fy), dT = alpha * std::fabs(T);
+        if constexpr (Energy)
+          acc[3 * nw] += (dFx * std::fabs(vx[i]) + dFy * std::fabs(vy[i]) + dT * std::fabs(w[i])) * step;
+        Fx -= std::copysign(dFx, vx[i]);
+        Fy -= std::copysign(dFy, vy[i]);
+        T -= std::copysign(dT, w[i]);
+      }
+      fx[i] = Fx;
+      fy[i] = Fy;
+      tq[i] = T;
+      if (kick) {
+        vx[i] += hdt * Fx * im[i];
+        vy[i] += hdt * Fy * im[i];
+        w[i] += hdt * T * iI[i];
+      }
+    }
+  }
+  std::vector<Vec2> old(nw);
+  for (std::size_t iw = 0; iw < nw; ++iw) {
+    old[iw] = walls[iw].force;
+    walls[iw].force.setZero();
+  }
+  double d_local = 0, d_wall = 0;
+  for (int b = 0; b < nb; ++b) {
+    const double* acc = part + b * stride;
+    for (std::size_t iw = 0; iw < nw; ++iw) {
+      walls[iw].force += Vec2(acc[3 * iw], acc[3 * iw + 1]);
+      d_wall += acc[3 * iw + 2];
+    }
+    d_local += acc[3 * nw];
+  }
+  if constexpr (Energy) {
+    ledger_.dissipated_local_damping += d_local;
+    // Wall contact dissipation is not split by kind; friction is by far the largest part.
+    ledger_.dissipated_friction += d_wall;
+    if (kick)  // trapezoidal work of the wall forces over the step just taken
+      for (std::size_t iw = 0; iw < nw; ++iw)
+        ledger_.work_walls += 0.5 * (old[iw] + walls[iw].force).dot(walls[iw].velocity) * dt;
+  }
+}
+
+void DemSystem::compute_forces(bool kick) {
+  const bool e = track_energy;
+  switch (boundary) {
+    case Boundary::Open:
+      e ? pair_forces<Boundary::Open, true, false>() : pair_forces<Boundary::Open, false, false>();
+      break;
+    case Boundary::PeriodicX:
+      e ? pair_forces<Boundary::PeriodicX, true, false>() : pair_forces<Boundary::PeriodicX, false, false>();
+      break;
+    case Boundary::Periodic:
+      e ? pair_forces<Boundary::Periodic, true, true>() : pair_forces<Boundary::Periodic, false, true>();
+      break;
+  }
+  e ? gather_and_kick<true>(kick) : gather_and_kick<false>(kick);
+}
+
+void DemSystem::step() {
+  if (!prepared_) prepare();
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  const int nb = n_blocks(n);
+  const double hdt = 0.5 * dt;
+  if (boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_);
+  for (auto& w : walls) w.update_servo();
+  const Mat2 L = cell.L;
+  const bool affine = boundary == Boundary::Periodic && L.squaredNorm() > 0;
+  const double gx = gravity.x(), gy = gravity.y();
+  double* part = partial_.data();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict th = p.theta.data();
+  double* __restrict w = p.omega.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict tq = p.t.data();
+  const double* __restrict im = p.inv_m.data();
+  const double* __restrict iI = p.inv_I.data();
+  const double* __restrict m = p.m.data();
+  const double* __restrict xr = xref_.data();
+  const double* __restrict yr = yref_.data();
+  const double step_dt = dt;
+
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    double maxd2 = 0, wg = 0;
+    const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
+    for (int i = b * kBlock; i < i_end; ++i) {
+      vx[i] += hdt * fx[i] * im[i];
+      vy[i] += hdt * fy[i] * im[i];
+      w[i] += hdt * tq[i] * iI[i];
+      double ux = step_dt * vx[i], uy = step_dt * vy[i];
+      if (affine) {
+        ux += step_dt * (L(0, 0) * x[i] + L(0, 1) * y[i]);
+        uy += step_dt * (L(1, 0) * x[i] + L(1, 1) * y[i]);
+      }
+      x[i] += ux;
+      y[i] += uy;
+      th[i] += step_dt * w[i];
+      wg += m[i] * (gx * ux + gy * uy);  // exact work of gravity: m g . (x_{n+1} - x_n)
+      const double ex = x[i] - xr[i], ey = y[i] - yr[i];
+      maxd2 = std::max(maxd2, ex * ex + ey * ey);
+    }
+    part[2 * b] = maxd2;
+    part[2 * b + 1] = wg;
+  }
+  double maxd2 = 0, wg = 0;
+  for (int b = 0; b < nb; ++b) {
+    maxd2 = std::max(maxd2, part[2 * b]);
+    wg += part[2 * b + 1];
+  }
+  Mat2 stress_before = stress_;
+  double area_before = boundary == Boundary::Periodic ? cell.area() : 0.0;
+  if (boundary == Boundary::Periodic) cell.advance(dt);
+  for (auto& wall : walls) wall.advance(dt);
+  time_ += dt;
+  ++steps_;
+
+  // Rebuild when two particles may have closed the skin: each moved up to sqrt(maxd2),
+  // and the periodic images moved with the cell vectors.
+  double drift = 2 * std::sqrt(maxd2);
+  if (boundary == Boundary::Periodic)
+    drift += (cell.h - href_).col(0).norm() + (cell.h - href_).col(1).norm();
+  if (drift > skin || rebuild_requested_) rebuild();
+  compute_forces(true);
+  if (track_energy) {
+    ledger_.work_gravity += wg;
+    if (boundary == Boundary::Periodic) {
+      // Boundary work on the assembly, A sigma : L dt (trapezoid in sigma and A).
+      const double a = 0.5 * (area_before + cell.area());
+      const Mat2 s = 0.5 * (stress_before + stress_);
+      ledger_.work_cell += a * (s.array() * L.array()).sum() * dt;
+    }
+  }
+}
+
+EnergyLedger DemSystem::energies() const {
+  EnergyLedger e = ledger_;
+  const Particles& p = particles;
+  const std::size_t n = p.size();
+  double ek = 0, el = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    ek += 0.5 * p.m[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
+          0.5 * p.omega[i] * p.omega[i] / p.inv_I[i];
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const auto j = pairs_.j[q];
+      const double delta = p.r[i] + p.r[j] - branch(q, static_cast<std::int32_t>(i)).norm();
+      el += law.elastic_energy(delta, pairs_.state[q]);
+    }
+  for (std::size_t iw = 0; iw < walls.size(); ++iw)
+    for (std::size_t i = 0; i < n; ++i) {
+      const ContactState& s = wall_state_[iw * n + i];
+      double dx, dy;
+      const double d = std::sqrt(wall_offset(walls[iw], p.x[i], p.y[i], dx, dy));
+      el += wall_law.elastic_energy(p.r[i] - d, s);
+    }
+  e.kinetic = ek;
+  e.elastic = el;
+  return e;
+}
+
+Mat2 DemSystem::stress(double area) const {
+  const double a = area > 0 ? area : cell.area();
+  Mat2 s = Mat2::Zero();
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const Vec2 l = branch(q, static_cast<std::int32_t>(i));
+      s += Vec2(pairs_.fx[q], pairs_.fy[q]) * l.transpose();
+    }
+  return -s / a;
+}
+
+std::vector<ContactRecord> DemSystem::contacts() const {
+  std::vector<ContactRecord> out;
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const Vec2 f(pairs_.fx[q], pairs_.fy[q]);
+      const Vec2 l = branch(q, static_cast<std::int32_t>(i));
+      const auto j = pairs_.j[q];
+      const bool touching = l.norm() < particles.r[i] + particles.r[j];
+      if (!touching && !pairs_.state[q].bonded) continue;
+      const Vec2 nrm = l.normalized();
+      const Vec2 t(-nrm.y(), nrm.x());
+      out.push_back({static_cast<std::int32_t>(i), j, nrm, l, f.dot(nrm), f.dot(t),
+                     pairs_.state[q].bonded != 0});
+    }
+  return out;
+}
+
+double DemSystem::coordination_number() const {
+  return particles.size() ? 2.0 * static_cast<double>(contacts().size()) / particles.size() : 0.0;
+}
+
+double DemSystem::unbalanced_force_ratio() const {
+  const auto c = contacts();
+  if (c.empty()) return 0.0;
+  double fc = 0, fu = 0;
+  for (const auto& k : c) fc += std::hypot(k.fn, k.ft);
+  for (double f : funbal_) fu += f;
+  return (fu / particles.size()) / (fc / c.size());
+}
+
+std::int64_t DemSystem::bond_contacts(double gap_tolerance) {
+  std::int64_t made = 0;
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const auto j = pairs_.j[q];
+      const double gap = branch(q, static_cast<std::int32_t>(i)).norm() - particles.r[i] - particles.r[j];
+      if (gap < gap_tolerance * std::min(particles.r[i], particles.r[j]) && !pairs_.state[q].bonded) {
+        pairs_.state[q].bonded = 1;
+        ++made;
+      }
+    }
+  return made;
+}
+
+std::int64_t DemSystem::bonded_count() const {
+  std::int64_t c = 0;
+  for (const auto& s : pairs_.state) c += s.bonded;
+  return c;
+}
+
+double DemSystem::max_relative_overlap() const {
+  double worst = 0;
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const auto j = pairs_.j[q];
+      const double delta = particles.r[i] + particles.r[j] - branch(q, static_cast<std::int32_t>(i)).norm();
+      worst = std::max(worst, delta / std::min(particles.r[i], particles.r[j]));
+    }
+  return worst;
+}
+
+}  // namespace fdem::dem

@@ -1,0 +1,109 @@
+#pragma once
+// A DEM model and its explicit time loop (DESIGN.md §2): velocity Verlet
+//   v += dt/2 F/m;  x += dt (v + L x);  forces(x, v);  v += dt/2 F/m
+// with OpenMP in every pass and results that do not depend on the number of threads:
+// contact forces go to a per-pair array, each particle sums its pairs in a fixed order,
+// and every reduction (energies, stress, wall forces) is summed over fixed blocks of
+// particles in block order.
+#include <cstdint>
+#include <vector>
+
+#include "dem/contact_law.hpp"
+#include "dem/energy.hpp"
+#include "dem/pair_list.hpp"
+#include "dem/particles.hpp"
+#include "dem/periodic_cell.hpp"
+#include "dem/walls.hpp"
+
+namespace fdem::dem {
+
+// One contact of the network, for output and analysis.
+struct ContactRecord {
+  std::int32_t i, j;  // particle indices (current storage order)
+  Vec2 normal;        // from i to j
+  Vec2 branch;        // l = x_j - x_i (minimum image)
+  double fn, ft;      // normal and tangential force on j
+  bool bonded;
+};
+
+class DemSystem {
+ public:
+  // --- model (set before prepare(); walls and cell control may change between steps) ---
+  Particles particles;
+  ContactLaw law;        // disk-disk
+  ContactLaw wall_law;   // disk-wall
+  std::vector<Wall> walls;
+  Boundary boundary = Boundary::Open;
+  PeriodicCell cell;     // used by PeriodicX (width h(0,0)) and Periodic
+  Vec2 gravity = Vec2::Zero();
+  double dt = 0;
+  double skin = 0;
+  double local_damping = 0;   // Cundall's alpha in [0, 1)
+  bool track_energy = true;   // dissipation and work integrals (costs a little per step)
+  bool reorder = true;        // sort particles by bin at each rebuild (locality)
+
+  // Largest time step the law allows: 2 sqrt(m_min / k_max) / ... see stable_time_step().
+  double stable_time_step() const;
+  // Checks the model, wraps positions, builds the neighbour list, evaluates forces and
+  // records the initial energy. Throws InputError on an inconsistent model.
+  void prepare();
+  void step();
+  void run(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) step();
+  }
+  // Rebuild at the next step whatever the displacements (tests, after editing particles).
+  void request_rebuild() { rebuild_requested_ = true; }
+
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  const PairList& pairs() const { return pairs_; }
+
+  // --- measurements (deterministic sums) ---
+  EnergyLedger energies() const;
+  double initial_energy() const { return initial_energy_; }
+  // Love-Weber stress sigma = -(1/A) sum_c f_c (x) l_c (seed eq. 6), tension positive;
+  // A is the cell area (Periodic) or `area` if given. Contacts only (no kinetic term).
+  Mat2 stress(double area = 0) const;
+  Mat2 last_stress() const { return stress_; }  // from the last force evaluation
+  double coordination_number() const;           // 2 (contacts) / particles
+  double unbalanced_force_ratio() const;        // mean |F_net| / mean |f_contact|
+  std::vector<ContactRecord> contacts() const;  // active (touching or bonded) contacts
+  // Bonds every pair whose gap is below `gap_tolerance` times the smaller radius.
+  std::int64_t bond_contacts(double gap_tolerance);
+  std::int64_t bonded_count() const;
+  std::int64_t broken_bonds() const { return broken_bonds_; }
+  // Largest overlap / smaller radius among active contacts (blow-up detector).
+  double max_relative_overlap() const;
+  // Wall contact states, wall_state()[w * N + i].
+  const std::vector<ContactState>& wall_state() const { return wall_state_; }
+
+ private:
+  void rebuild();
+  void compute_forces(bool kick);
+  template <Boundary B, bool Energy, bool Stress>
+  void pair_forces();
+  template <bool Energy>
+  void gather_and_kick(bool kick);
+  Vec2 branch(std::size_t p, std::int32_t i) const;
+
+  PairList pairs_;
+  std::vector<ContactState> wall_state_;
+  std::vector<double> xref_, yref_;  // positions at the last rebuild
+  Mat2 href_ = Mat2::Identity();
+  std::vector<double> funbal_;       // |net force| before local damping
+  std::vector<double> partial_;      // per-block partial sums
+  std::vector<std::int32_t> bin_;
+  double time_ = 0;
+  std::int64_t steps_ = 0, rebuilds_ = 0, broken_bonds_ = 0;
+  double initial_energy_ = 0;
+  Mat2 stress_ = Mat2::Zero();
+  bool need_stress_ = false;
+  bool rebuild_requested_ = false;
+  bool prepared_ = false;
+  EnergyLedger ledger_;  // integrals (work, dissipation) only
+};
+
+inline constexpr int kBlock = 256;  // particles per reduction block (fixed: determinism)
+
+}  // namespace fdem::dem
