@@ -1,1 +1,18 @@
-# the fem library: see DESIGN.md §3
+# the fem library: see DESIGN.md §3 (depends only on core)
+add_library(fdem_fem
+  quadrature.cpp
+  reference_element.cpp
+  element_t3.cpp
+  element_t6.cpp
+  element_q4.cpp
+  element_q8.cpp
+  mesh.cpp
+  mesh_generators.cpp
+  linear_elastic.cpp
+  mohr_coulomb.cpp
+  model.cpp
+  assembly.cpp
+  time_function.cpp
+  loads.cpp
+  newton_solver.cpp)
+target_link_libraries(fdem_fem PUBLIC fdem_core)

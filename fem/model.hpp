@@ -1,0 +1,76 @@
+#pragma once
+// The discretized solid: mesh + quadrature + per-Gauss-point geometry (physical shape
+// function gradients, weight x det J) + which material each element uses, and the
+// node -> (element, local node) lists that make the force gather thread-count independent
+// (DESIGN.md §3). Heavy: movable, not copyable. Materials are shared (const, stateless);
+// the material states live with the solver.
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "fem/material.hpp"
+#include "fem/mesh.hpp"
+#include "fem/quadrature.hpp"
+
+namespace fdem::fem {
+
+// Default: T3 1 point, T6 3 points, Q4 2x2, Q8 2x2 (reduced, as the seed). Full: Q8 3x3.
+// Reduced: Q8 2x2 (Q4 and triangles refuse: 1-point Q4 has hourglass modes).
+enum class Integration { Default, Reduced, Full };
+
+QuadratureRule element_rule(ElementType type, Integration integration);
+
+class FeModel {
+ public:
+  // Checks the mesh (InputError on bad elements); element_material[e] indexes materials
+  // (empty = material 0 everywhere).
+  FeModel(Mesh mesh, Integration integration,
+          std::vector<std::shared_ptr<const Material>> materials,
+          std::vector<int> element_material = {});
+  FeModel(const FeModel&) = delete;
+  FeModel& operator=(const FeModel&) = delete;
+  FeModel(FeModel&&) = default;
+  FeModel& operator=(FeModel&&) = default;
+
+  const Mesh& mesh() const { return mesh_; }
+  const QuadratureRule& rule() const { return rule_; }
+  Integration integration() const { return integration_; }
+  int npe() const { return npe_; }
+  int ngp() const { return ngp_; }
+  int n_elements() const { return mesh_.n_elements(); }
+  int n_nodes() const { return mesh_.n_nodes(); }
+  int n_dofs() const { return 2 * mesh_.n_nodes(); }
+  int n_points() const { return n_elements() * ngp_; }  // Gauss points in the model
+
+  const Material& material(int e) const { return *materials_[element_material_[e]]; }
+  int material_index(int e) const { return element_material_[e]; }
+  const std::vector<std::shared_ptr<const Material>>& materials() const { return materials_; }
+  bool all_linear_elastic() const;
+
+  // Gauss point data of element e, point g.
+  const double* N(int g) const { return &N_[static_cast<std::size_t>(g) * npe_]; }
+  const double* dNdx(int e, int g) const {
+    return &dNdx_[(static_cast<std::size_t>(e) * ngp_ + g) * 2 * npe_];
+  }
+  double wdet(int e, int g) const { return wdet_[static_cast<std::size_t>(e) * ngp_ + g]; }
+  Vec2 point(int e, int g) const { return gp_x_[static_cast<std::size_t>(e) * ngp_ + g]; }
+  double element_area(int e) const;
+
+  // Node n gathers entries node_entries[node_offsets[n] .. node_offsets[n+1]) = e*npe + a,
+  // sorted by element: the fixed summation order of the assembled force.
+  std::span<const int> node_offsets() const { return node_offsets_; }
+  std::span<const int> node_entries() const { return node_entries_; }
+
+ private:
+  Mesh mesh_;
+  Integration integration_;
+  QuadratureRule rule_;
+  int npe_ = 0, ngp_ = 0;
+  std::vector<std::shared_ptr<const Material>> materials_;
+  std::vector<int> element_material_;
+  std::vector<double> N_, dNdx_, wdet_;
+  std::vector<Vec2> gp_x_;
+  std::vector<int> node_offsets_, node_entries_;
+};
+
+}  // namespace fdem::fem

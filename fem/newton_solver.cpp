@@ -1,0 +1,158 @@
+#include "fem/newton_solver.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace fdem::fem {
+
+struct NewtonSolver::LinearSolver {
+  bool symmetric = true;
+  bool analyzed = false;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  bool solve(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    if (symmetric) {
+      if (!analyzed) { ldlt.analyzePattern(K); analyzed = true; }
+      ldlt.factorize(K);
+      if (ldlt.info() != Eigen::Success) return false;
+      x = ldlt.solve(b);
+    } else {
+      if (!analyzed) { lu.analyzePattern(K); analyzed = true; }
+      lu.factorize(K);
+      if (lu.info() != Eigen::Success) return false;
+      x = lu.solve(b);
+    }
+    return x.allFinite();
+  }
+};
+
+NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options)
+    : model_(&model), loads_(model, loads), opt_(options), dt_(options.dt),
+      tangent_(model, loads_.free_index()), lin_(std::make_unique<LinearSolver>()) {
+  if (opt_.dt_max <= 0) opt_.dt_max = opt_.dt;
+  const int nd = model.n_dofs();
+  u_.assign(nd, 0.0);
+  u_trial_ = fint_ = fint_conv_ = fext_ = u_;
+  conv_.assign(model.n_points(), MaterialState{});
+  trial_ = conv_;
+  tangents_.assign(model.n_points(), Mat3::Zero());
+  for (const auto& m : model.materials()) lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
+}
+
+NewtonSolver::~NewtonSolver() = default;
+
+bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
+  using Clock = std::chrono::steady_clock;
+  const FeModel& m = *model_;
+  const double t_new = t_ + dt;
+  const auto& fidx = loads_.free_index();
+  const int nd = m.n_dofs(), nf = loads_.n_free();
+  u_trial_ = u_;
+  const auto& pd = loads_.prescribed_dofs();
+  for (std::size_t i = 0; i < pd.size(); ++i) u_trial_[pd[i]] = loads_.displacement(i, t_new);
+  loads_.external_force(t_new, fext_);
+  std::vector<double> du(nd);
+  Eigen::VectorXd R(nf), x(nf);
+  double corr_rel = INFINITY;
+  for (int it = 0; it <= opt_.max_iterations; ++it) {
+    const auto t0 = Clock::now();
+    for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
+    const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
+    if (failed) {
+      if (log) log("t=" + std::to_string(t_new) + ": " + std::to_string(failed) + " material points failed; cutting the step");
+      return false;
+    }
+    double rn = 0, fe = 0, fi = 0, dun = 0;
+    for (int d = 0; d < nd; ++d) {
+      fi += fint_[d] * fint_[d];
+      dun += du[d] * du[d];
+      if (fidx[d] >= 0) {
+        const double r = fext_[d] - fint_[d];
+        R[fidx[d]] = r;
+        rn += r * r;
+        fe += fext_[d] * fext_[d];
+      }
+    }
+    rn = std::sqrt(rn);
+    const double ref = std::max({std::sqrt(fe), std::sqrt(fi), 1e-300});
+    const double res_rel = rn / ref;
+    if (!std::isfinite(rn)) return false;
+    if (log) {
+      std::ostringstream s;
+      s << "t=" << t_new << " it=" << it << " |R|/ref=" << res_rel << " |du|/|u_step|=" << corr_rel;
+      log(s.str());
+    }
+    const bool res_ok = res_rel <= opt_.tol_residual || rn == 0;
+    const bool corr_ok = (it > 0 && corr_rel <= opt_.tol_displacement) || (rn == 0);
+    if (res_ok && corr_ok) {
+      rep.iterations = it;
+      rep.residual = res_rel;
+      rep.correction = it > 0 ? corr_rel : 0;
+      return true;
+    }
+    if (it == opt_.max_iterations) break;
+    tangent_.assemble(tangents_);
+    const auto t1 = Clock::now();
+    if (!lin_->solve(tangent_.matrix(), R, x)) {
+      if (log) log("t=" + std::to_string(t_new) + ": tangent factorization failed; cutting the step");
+      return false;
+    }
+    const auto t2 = Clock::now();
+    t_asm_ = std::chrono::duration<double>(t1 - t0).count();
+    t_solve_ = std::chrono::duration<double>(t2 - t1).count();
+    double xn = 0;
+    for (int d = 0; d < nd; ++d)
+      if (fidx[d] >= 0) { u_trial_[d] += x[fidx[d]]; xn += x[fidx[d]] * x[fidx[d]]; }
+    double dn = 0;
+    for (int d = 0; d < nd; ++d) dn += (u_trial_[d] - u_[d]) * (u_trial_[d] - u_[d]);
+    corr_rel = std::sqrt(xn) / std::max(std::sqrt(dn), 1e-300);
+  }
+  if (log) log("t=" + std::to_string(t_new) + ": no convergence in " + std::to_string(opt_.max_iterations) + " iterations; cutting the step");
+  return false;
+}
+
+NewtonStepReport NewtonSolver::step() {
+  NewtonStepReport rep;
+  while (true) {
+    const double dt = std::min(dt_, opt_.t_end - t_);
+    if (try_step(dt, rep)) {
+      const FeModel& m = *model_;
+      for (int e = 0; e < m.n_elements(); ++e)
+        for (int g = 0; g < m.ngp(); ++g) {
+          const std::size_t k = static_cast<std::size_t>(e) * m.ngp() + g;
+          m.material(e).commit(trial_[k], conv_[k]);
+        }
+      u_ = u_trial_;
+      fint_conv_ = fint_;
+      t_ += dt;
+      rep.t = t_;
+      rep.dt = dt;
+      if (rep.iterations <= opt_.easy_iterations) dt_ = std::min(dt_ * opt_.growth, opt_.dt_max);
+      return rep;
+    }
+    ++rep.cuts;
+    dt_ = 0.5 * dt;
+    if (dt_ < opt_.dt_min) {
+      std::ostringstream s;
+      s << "quasi-static Newton: no convergence from t=" << t_ << "; the load step was cut "
+        << rep.cuts << " times down to " << dt_ << ", below dt_min=" << opt_.dt_min
+        << " (the structure may have reached its limit load; output up to t=" << t_
+        << " is valid)";
+      throw RunError(s.str());
+    }
+  }
+}
+
+void NewtonSolver::run(const std::function<void(const NewtonStepReport&)>& on_step) {
+  while (!finished()) {
+    const auto r = step();
+    if (on_step) on_step(r);
+  }
+}
+
+}  // namespace fdem::fem

@@ -1,0 +1,86 @@
+#pragma once
+// Quasi-static Newton-Raphson (DESIGN.md §3): R(u) = F_ext(t) - F_int(u) = 0 on the free
+// dofs, sparse tangent (SimplicialLDLT if every material's tangent is symmetric, SparseLU
+// otherwise), Dirichlet conditions by elimination, load stepping in pseudo-time t with
+// automatic step cutting. Convergence needs both
+//   ||R||  <= tol_residual     * max(||F_ext||, ||F_int||)   (F_int includes reactions)
+//   ||du|| <= tol_displacement * ||u - u_converged||
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fem/assembly.hpp"
+#include "fem/loads.hpp"
+#include "fem/model.hpp"
+
+namespace fdem::fem {
+
+struct NewtonOptions {
+  double t_end = 1;
+  double dt = 0.1;         // first step
+  double dt_min = 1e-6;    // below this the run fails
+  double dt_max = 0;       // 0: = dt
+  int max_iterations = 25;
+  double tol_residual = 1e-8;
+  double tol_displacement = 1e-8;
+  int easy_iterations = 4;  // a step converged in <= this many iterations lets dt grow
+  double growth = 1.5;
+};
+
+struct NewtonStepReport {
+  double t = 0, dt = 0;
+  int iterations = 0;  // linear solves of the accepted step
+  int cuts = 0;        // step cuts before acceptance
+  double residual = 0, correction = 0;  // relative values at convergence
+};
+
+class NewtonSolver {
+ public:
+  NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options);
+  ~NewtonSolver();
+  NewtonSolver(const NewtonSolver&) = delete;
+  NewtonSolver& operator=(const NewtonSolver&) = delete;
+
+  bool finished() const { return t_ >= opt_.t_end * (1 - 1e-12); }
+  // Advances one accepted step (cutting as needed). Throws RunError if the step would
+  // have to become smaller than dt_min; the last converged state stays available.
+  NewtonStepReport step();
+  // Solves until t_end; calls on_step after each accepted step.
+  void run(const std::function<void(const NewtonStepReport&)>& on_step = {});
+
+  double time() const { return t_; }
+  std::span<const double> displacement() const { return u_; }
+  // Internal force of the converged state: on prescribed dofs these are the reactions.
+  std::span<const double> internal_force() const { return fint_conv_; }
+  std::span<const MaterialState> states() const { return conv_; }
+  // Initial (e.g. geostatic) states; call before the first step.
+  std::span<MaterialState> initial_states() { return conv_; }
+  const FeModel& model() const { return *model_; }
+  const AssembledLoads& loads() const { return loads_; }
+  // Optional log of every iteration ("t=... it=... |R|=... |du|=...").
+  std::function<void(const std::string&)> log;
+
+  // Timings of the last iteration (benchmark): assembly (force + tangent) and solve, s.
+  double last_assembly_seconds() const { return t_asm_; }
+  double last_solve_seconds() const { return t_solve_; }
+
+ private:
+  struct LinearSolver;
+  bool try_step(double dt, NewtonStepReport& rep);
+
+  const FeModel* model_;
+  AssembledLoads loads_;
+  NewtonOptions opt_;
+  double t_ = 0, dt_;
+  std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_;
+  std::vector<MaterialState> conv_, trial_;
+  std::vector<Mat3> tangents_;
+  ElementBuffer buf_;
+  TangentAssembler tangent_;
+  std::unique_ptr<LinearSolver> lin_;
+  double t_asm_ = 0, t_solve_ = 0;
+};
+
+}  // namespace fdem::fem
