@@ -14,5 +14,7 @@ add_library(fdem_fem
   assembly.cpp
   time_function.cpp
   loads.cpp
-  newton_solver.cpp)
+  newton_solver.cpp
+  lumped_mass.cpp
+  explicit_solver.cpp)
 target_link_libraries(fdem_fem PUBLIC fdem_core)

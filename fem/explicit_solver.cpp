@@ -1,0 +1,141 @@
+#include "fem/explicit_solver.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "fem/lumped_mass.hpp"
+
+namespace fdem::fem {
+
+ExplicitSolver::ExplicitSolver(const FeModel& model, const Loads& loads, ExplicitOptions options)
+    : model_(&model), loads_(model, loads), opt_(options) {
+  dt_crit_ = critical_time_step(model, opt_.rayleigh_alpha, opt_.rayleigh_beta);
+  if (opt_.dt <= 0) {
+    dt_ = opt_.safety * dt_crit_;
+  } else {
+    dt_ = opt_.dt;
+    if (opt_.check_dt && dt_ > dt_crit_) {
+      std::ostringstream s;
+      s << "explicit time step dt=" << dt_ << " s exceeds the stable limit " << dt_crit_
+        << " s of this mesh and material (2/omega_max from the element eigenvalues"
+        << (opt_.rayleigh_alpha > 0 || opt_.rayleigh_beta > 0 ? ", reduced for Rayleigh damping" : "")
+        << "); use dt <= " << dt_crit_ << " or leave dt out (safety factor " << opt_.safety << ")";
+      throw InputError(s.str());
+    }
+  }
+  const int nd = model.n_dofs();
+  const auto m = lumped_mass(model);
+  mass_.resize(nd);
+  inv_mass_.resize(nd);
+  for (int n = 0; n < model.n_nodes(); ++n)
+    for (int k = 0; k < 2; ++k) {
+      mass_[2 * n + k] = m[n];
+      inv_mass_[2 * n + k] = 1.0 / m[n];
+    }
+  u_.assign(nd, 0.0);
+  vh_ = a_ = du_ = fint_ = fint_old_ = fext_ = fext_old_ = fdamp_ = fdamp_old_ = extra_ = kv_ = u_;
+  react_old_.assign(loads_.prescribed_dofs().size(), 0.0);
+  conv_.assign(model.n_points(), MaterialState{});
+  trial_ = conv_;
+}
+
+void ExplicitSolver::set_velocity(std::span<const double> v) {
+  std::copy(v.begin(), v.end(), vh_.begin());
+}
+
+std::vector<double> ExplicitSolver::velocity() const {
+  std::vector<double> v(vh_);
+  if (!started_) return v;
+  const auto& f = loads_.free_index();
+  for (std::size_t d = 0; d < v.size(); ++d)
+    if (f[d] >= 0) v[d] += 0.5 * dt_ * a_[d];
+  return v;
+}
+
+bool ExplicitSolver::finite() const {
+  double s = 0;
+  for (std::size_t d = 0; d < u_.size(); ++d) s += u_[d] + vh_[d];
+  return std::isfinite(s);
+}
+
+void ExplicitSolver::forces(double t) {
+  const FeModel& m = *model_;
+  const int nd = m.n_dofs();
+  fint_old_.swap(fint_);
+  fext_old_.swap(fext_);
+  fdamp_old_.swap(fdamp_);
+  fem::internal_force(m, du_, conv_, trial_, fint_, buf_);
+  conv_.swap(trial_);  // commit (materials' default commit is a copy)
+  loads_.external_force(t, fext_);
+  for (int d = 0; d < nd; ++d) fext_[d] += extra_[d];
+  const double al = opt_.rayleigh_alpha, be = opt_.rayleigh_beta;
+  if (be > 0) elastic_force(m, vh_, kv_, buf_);
+  for (int d = 0; d < nd; ++d) fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
+}
+
+void ExplicitSolver::advance() {
+  const FeModel& m = *model_;
+  const int nd = m.n_dofs();
+  if (!started_) {
+    // a_0 from the initial state (zero strain unless initial states were set).
+    for (int d = 0; d < nd; ++d) du_[d] = 0;
+    forces(0.0);
+    const auto& f = loads_.free_index();
+    for (int d = 0; d < nd; ++d)
+      a_[d] = f[d] >= 0 ? (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d] : 0.0;
+    en_.kinetic = 0;
+    for (int d = 0; d < nd; ++d)
+      if (f[d] >= 0) en_.kinetic += 0.5 * mass_[d] * vh_[d] * vh_[d];
+  }
+  const double h = started_ ? dt_ : 0.5 * dt_;
+  for (int d = 0; d < nd; ++d) vh_[d] += h * a_[d];
+  const auto& pd = loads_.prescribed_dofs();
+  for (std::size_t i = 0; i < pd.size(); ++i) {
+    const int d = pd[i];
+    vh_[d] = loads_.is_velocity(i) ? loads_.velocity(i, t_ + 0.5 * dt_)
+                                   : (loads_.displacement(i, t_ + dt_) - u_[d]) / dt_;
+  }
+  for (int d = 0; d < nd; ++d) {
+    du_[d] = dt_ * vh_[d];
+    u_[d] += du_[d];
+  }
+  t_ += dt_;
+  ++steps_;
+  started_ = true;
+}
+
+void ExplicitSolver::accelerate() {
+  const FeModel& m = *model_;
+  const int nd = m.n_dofs();
+  forces(t_);
+  const auto& f = loads_.free_index();
+  double ke = 0, wi = 0, we = 0, wd = 0;
+  for (int d = 0; d < nd; ++d) {
+    wi += du_[d] * 0.5 * (fint_[d] + fint_old_[d]);
+    wd += du_[d] * 0.5 * (fdamp_[d] + fdamp_old_[d]);
+    if (f[d] >= 0) {
+      a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
+      we += du_[d] * 0.5 * (fext_[d] + fext_old_[d]);
+      const double v = vh_[d] + 0.5 * dt_ * a_[d];
+      ke += 0.5 * mass_[d] * v * v;
+    } else {
+      a_[d] = 0;
+    }
+  }
+  // Reactions on prescribed dofs: r = F_int + F_damp - F_ext (inertia of those nodes left
+  // out together with their kinetic energy).
+  const auto& pd = loads_.prescribed_dofs();
+  for (std::size_t i = 0; i < pd.size(); ++i) {
+    const int d = pd[i];
+    const double r = fint_[d] + fdamp_[d] - fext_[d];
+    we += du_[d] * (0.5 * (r + react_old_[i]) + 0.5 * (fext_[d] + fext_old_[d]));
+    react_old_[i] = r;
+  }
+  en_.kinetic = ke;
+  en_.internal += wi;
+  en_.external += we;
+  en_.damping += wd;
+}
+
+}  // namespace fdem::fem
