@@ -1,10 +1,13 @@
-# The `fdem` program: runs any case file, benchmarks, parameter reference.
-set(FDEM_PROGRAM_SOURCES fdem_main.cpp dem_case.cpp bench_dem.cpp)
-add_executable(fdem ${FDEM_PROGRAM_SOURCES})
-target_link_libraries(fdem PRIVATE fdem_dem)
-target_compile_definitions(fdem PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Case runners and benchmarks as a library (the tests drive them too), and the `fdem`
+# program on top.
+add_library(fdem_cases dem_case.cpp bench_dem.cpp)
+target_link_libraries(fdem_cases PUBLIC fdem_dem)
+target_compile_definitions(fdem_cases PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem_case.cpp AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_fem.cpp)
-  target_sources(fdem PRIVATE fem_case.cpp bench_fem.cpp)
-  target_link_libraries(fdem PRIVATE fdem_fem)
-  target_compile_definitions(fdem PRIVATE FDEM_WITH_FEM=1)
+  target_sources(fdem_cases PRIVATE fem_case.cpp bench_fem.cpp)
+  target_link_libraries(fdem_cases PUBLIC fdem_fem)
+  target_compile_definitions(fdem_cases PUBLIC FDEM_WITH_FEM=1)
 endif()
+
+add_executable(fdem fdem_main.cpp)
+target_link_libraries(fdem PRIVATE fdem_cases)

@@ -87,6 +87,10 @@ class Section {
   // Array of objects; in describing mode one element named key[] is returned.
   std::vector<Section> children(std::string_view key, bool required, std::string_view help);
 
+  // The raw JSON value of a key (marked as used), or nullptr: for shapes the typed
+  // readers do not cover (e.g. an array of arrays). Reading mode only.
+  const Json* raw(std::string_view key) { return lookup(key); }
+
   // Throws if the object holds keys nobody asked for. Call after all reads.
   void finish() const;
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;

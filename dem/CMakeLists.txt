@@ -3,5 +3,7 @@ add_library(fdem_dem
   particles.cpp
   pair_list.cpp
   neighbor_search.cpp
-  dem_system.cpp)
+  dem_system.cpp
+  packing.cpp
+  dem_writer.cpp)
 target_link_libraries(fdem_dem PUBLIC fdem_core)

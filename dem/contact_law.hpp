@@ -119,7 +119,13 @@ struct ContactLaw {
         ft = ft_new;
       }
     }
-    if constexpr (Energy) out.d_viscous = (cn * k.vn * k.vn + ct * k.vt * k.vt) * dt;
+    if constexpr (Energy) {
+      // Power of the viscous force actually applied: when the no-tension clip cuts the
+      // damping short, only fn - fn_el of it acts (and the spring energy is lost with it).
+      out.d_viscous = -(fn - fn_el) * k.vn * dt;
+      if (!(capped_by_friction && std::fabs(ft) >= p.mu * std::fabs(fn) && out.d_friction > 0))
+        out.d_viscous += ct * k.vt * k.vt * dt;
+    }
     if (p.kr > 0.0) {
       const double th_trial = s.theta_r + k.wrel * dt;
       double mr = -p.kr * th_trial;

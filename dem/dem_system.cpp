@@ -28,6 +28,8 @@ inline double wall_offset(const Wall& w, double x, double y, double& dx, double&
   return dx * dx + dy * dy;
 }
 
+
+
 }  // namespace
 
 double DemSystem::stable_time_step() const {
@@ -218,6 +220,7 @@ void DemSystem::pair_forces() {
   const Mat2 h = cell.h, L = cell.L;
   const double step = dt;
   const ContactLaw& lw = law;
+  const bool has_rolling = law.p.kr > 0;
   double* part = partial_.data();
 
 #pragma omp parallel for schedule(static)
@@ -240,8 +243,7 @@ void DemSystem::pair_forces() {
         const double d2 = dx * dx + dy * dy;
         ContactState& s = st[q];
         if (d2 >= rs * rs && !s.bonded) {  // open: the common case for a Verlet list
-          s.ut = 0.0;
-          s.theta_r = 0.0;
+          if (s.ut != 0.0 || s.theta_r != 0.0) s = ContactState{};  // write only if needed
           ofx[q] = ofy[q] = oti[q] = otj[q] = 0.0;
           continue;
         }
@@ -260,7 +262,7 @@ void DemSystem::pair_forces() {
         k.vt = -dvx * ny + dvy * nx - (wi * ri + pw[j] * rj);
         k.wrel = pw[j] - wi;
         k.m_eff = mi * mj / (mi + mj);
-        k.r_eff = ri * rj / rs;
+        k.r_eff = has_rolling ? ri * rj / rs : 0.0;
         const ContactForce f = lw.force<Energy>(k, s, step);
         const double fx = f.fn * nx - f.ft * ny;
         const double fy = f.fn * ny + f.ft * nx;
@@ -331,6 +333,9 @@ void DemSystem::gather_and_kick(bool kick) {
   const std::size_t stride = 3 * nw + 1;
   double* part = partial_.data();
   const Wall* wl = walls.data();
+  wall_geom_.clear();  // capacity kept: no allocation after the first step
+  for (const auto& w : walls) wall_geom_.emplace_back(w);
+  const WallGeom* wg = wall_geom_.data();
   ContactState* ws = wall_state_.data();
   const ContactLaw& wlaw = wall_law;
   const double step = dt;
@@ -355,12 +360,11 @@ void DemSystem::gather_and_kick(bool kick) {
       }
       for (std::size_t iw = 0; iw < nw; ++iw) {
         double dx, dy;
-        const double d2 = wall_offset(wl[iw], p.x[i], p.y[i], dx, dy);
+        const double d2 = wg[iw].offset(p.x[i], p.y[i], dx, dy);
         ContactState& s = ws[iw * n + i];
         const double ri = p.r[i];
         if (d2 >= ri * ri) {
-          s.ut = 0.0;
-          s.theta_r = 0.0;
+          if (s.ut != 0.0 || s.theta_r != 0.0) s = ContactState{};
           continue;
         }
         double nx, ny;
@@ -393,8 +397,8 @@ void DemSystem::gather_and_kick(bool kick) {
       }
       Fx += m[i] * gx;
       Fy += m[i] * gy;
-      funbal_[i] = std::sqrt(Fx * Fx + Fy * Fy);
       if (alpha > 0) {  // Cundall: F - alpha |F| sign(v), per component
+        funbal_[i] = std::sqrt(Fx * Fx + Fy * Fy);  // fx, fy will hold the damped force
         const double dFx = alpha * std::fabs(Fx), dFy = alpha * std::fabs(Fy), dT = alpha * std::fabs(T);
         if constexpr (Energy)
           acc[3 * nw] += (dFx * std::fabs(vx[i]) + dFy * std::fabs(vy[i]) + dT * std::fabs(w[i])) * step;
@@ -412,7 +416,8 @@ void DemSystem::gather_and_kick(bool kick) {
       }
     }
   }
-  std::vector<Vec2> old(nw);
+  auto& old = wall_force_old_;
+  old.resize(nw);
   for (std::size_t iw = 0; iw < nw; ++iw) {
     old[iw] = walls[iw].force;
     walls[iw].force.setZero();
@@ -596,7 +601,11 @@ double DemSystem::unbalanced_force_ratio() const {
   if (c.empty()) return 0.0;
   double fc = 0, fu = 0;
   for (const auto& k : c) fc += std::hypot(k.fn, k.ft);
-  for (double f : funbal_) fu += f;
+  if (local_damping > 0) {
+    for (double f : funbal_) fu += f;
+  } else {
+    for (std::size_t i = 0; i < particles.size(); ++i) fu += std::hypot(particles.fx[i], particles.fy[i]);
+  }
   return (fu / particles.size()) / (fc / c.size());
 }
 

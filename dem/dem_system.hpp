@@ -5,6 +5,7 @@
 // contact forces go to a per-pair array, each particle sums its pairs in a fixed order,
 // and every reduction (energies, stress, wall forces) is summed over fixed blocks of
 // particles in block order.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,25 @@
 #include "dem/walls.hpp"
 
 namespace fdem::dem {
+
+inline constexpr int kBlock = 256;  // particles per reduction block (fixed: determinism)
+
+// The same with the wall's geometry unpacked once per step (hot loop).
+struct WallGeom {
+  double ax, ay, ex, ey, inv_len2;
+  bool infinite;
+  explicit WallGeom(const Wall& w)
+      : ax(w.a.x()), ay(w.a.y()), ex(w.b.x() - w.a.x()), ey(w.b.y() - w.a.y()),
+        inv_len2(1.0 / (ex * ex + ey * ey)), infinite(w.infinite) {}
+  inline double offset(double x, double y, double& dx, double& dy) const {
+    const double px = x - ax, py = y - ay;
+    double s = (px * ex + py * ey) * inv_len2;
+    if (!infinite) s = std::clamp(s, 0.0, 1.0);
+    dx = px - s * ex;
+    dy = py - s * ey;
+    return dx * dx + dy * dy;
+  }
+};
 
 // One contact of the network, for output and analysis.
 struct ContactRecord {
@@ -58,6 +78,8 @@ class DemSystem {
   std::int64_t steps() const { return steps_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   const PairList& pairs() const { return pairs_; }
+  // For restoring saved contact history only (packing.hpp); forces are not recomputed.
+  PairList& mutable_pairs() { return pairs_; }
 
   // --- measurements (deterministic sums) ---
   EnergyLedger energies() const;
@@ -94,6 +116,8 @@ class DemSystem {
   std::vector<double> funbal_;       // |net force| before local damping
   std::vector<double> partial_;      // per-block partial sums
   std::vector<std::int32_t> bin_;
+  std::vector<WallGeom> wall_geom_;   // per-step scratch, reused
+  std::vector<Vec2> wall_force_old_;
   double time_ = 0;
   std::int64_t steps_ = 0, rebuilds_ = 0, broken_bonds_ = 0;
   double initial_energy_ = 0;
@@ -104,6 +128,6 @@ class DemSystem {
   EnergyLedger ledger_;  // integrals (work, dissipation) only
 };
 
-inline constexpr int kBlock = 256;  // particles per reduction block (fixed: determinism)
+  // particles per reduction block (fixed: determinism)
 
 }  // namespace fdem::dem
