@@ -16,5 +16,7 @@ add_library(fdem_fem
   loads.cpp
   newton_solver.cpp
   lumped_mass.cpp
-  explicit_solver.cpp)
+  explicit_solver.cpp
+  fe_output.cpp
+  gmsh_reader.cpp)
 target_link_libraries(fdem_fem PUBLIC fdem_core)

@@ -65,15 +65,16 @@ int internal_force(const FeModel& m, std::span<const double> du,
 }
 
 void elastic_force(const FeModel& m, std::span<const double> v, std::span<double> f,
-                   ElementBuffer& buf) {
+                   ElementBuffer& buf, std::span<const Mat3> tangents) {
   buf.resize_for(m);
   const int ne = m.n_elements(), npe = m.npe(), ngp = m.ngp();
 #pragma omp parallel for schedule(static)
   for (int e = 0; e < ne; ++e) {
     double* fe = &buf.data[static_cast<std::size_t>(e) * npe * 2];
     for (int i = 0; i < 2 * npe; ++i) fe[i] = 0;
-    const Mat3 C = m.material(e).elastic_tangent();
+    const Mat3 Cel = tangents.empty() ? m.material(e).elastic_tangent() : Mat3::Zero();
     for (int g = 0; g < ngp; ++g) {
+      const Mat3& C = tangents.empty() ? Cel : tangents[static_cast<std::size_t>(e) * ngp + g];
       const Mat2 H = displacement_gradient(m, v, e, g);
       const Vec3 s = C * Vec3(H(0, 0), H(1, 1), H(0, 1) + H(1, 0)) * m.wdet(e, g);
       const double* d = m.dNdx(e, g);

@@ -27,9 +27,10 @@ int internal_force(const FeModel& m, std::span<const double> du,
                    std::span<const MaterialState> conv, std::span<MaterialState> trial,
                    std::span<double> f_int, ElementBuffer& buf, std::span<Mat3> tangents = {});
 
-// f = K_el v with the elastic tangents of the materials (stiffness-proportional damping).
+// f = K v, K from the elastic tangents of the materials (stiffness-proportional damping)
+// or, if tangents is not empty, from the given Gauss-point tangents (Newton predictor).
 void elastic_force(const FeModel& m, std::span<const double> v, std::span<double> f,
-                   ElementBuffer& buf);
+                   ElementBuffer& buf, std::span<const Mat3> tangents = {});
 
 // Sums the per-element buffer into nodal vector f (size 2 * nodes) in the fixed order.
 void gather(const FeModel& m, std::span<const double> elem, std::span<double> f);

@@ -52,14 +52,42 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
   const double t_new = t_ + dt;
   const auto& fidx = loads_.free_index();
   const int nd = m.n_dofs(), nf = loads_.n_free();
-  u_trial_ = u_;
-  const auto& pd = loads_.prescribed_dofs();
-  for (std::size_t i = 0; i < pd.size(); ++i) u_trial_[pd[i]] = loads_.displacement(i, t_new);
   loads_.external_force(t_new, fext_);
-  std::vector<double> du(nd);
+  std::vector<double> du(nd, 0.0), w(nd, 0.0), g(nd, 0.0);
   Eigen::VectorXd R(nf), x(nf);
-  double corr_rel = INFINITY;
-  for (int it = 0; it <= opt_.max_iterations; ++it) {
+  // Predictor (iteration 0) from the converged state: K_ff dx = F_ext - F_int(u_n) - K_fc dU_c
+  // with dU_c the increment of the prescribed dofs and K the tangent at u_n. Putting dU_c
+  // into the material first would strain only the first layer of elements and make the
+  // first iterate far off in plastic problems.
+  const auto& pd = loads_.prescribed_dofs();
+  for (std::size_t i = 0; i < pd.size(); ++i) w[pd[i]] = loads_.displacement(i, t_new) - u_[pd[i]];
+  auto solve = [&](const char* what) {
+    const auto t1 = Clock::now();
+    tangent_.assemble(tangents_);
+    const auto t2 = Clock::now();
+    const bool ok = lin_->solve(tangent_.matrix(), R, x);
+    const auto t3 = Clock::now();
+    t_asm_ += std::chrono::duration<double>(t2 - t1).count();
+    t_solve_ = std::chrono::duration<double>(t3 - t2).count();
+    if (!ok && log) log("t=" + std::to_string(t_new) + ": tangent factorization failed (" + what + "); cutting the step");
+    return ok;
+  };
+  {
+    const auto t0 = Clock::now();
+    if (fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_)) return false;
+    elastic_force(m, w, g, buf_, tangents_);
+    for (int d = 0; d < nd; ++d)
+      if (fidx[d] >= 0) R[fidx[d]] = fext_[d] - fint_[d] - g[d];
+    t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!solve("predictor")) return false;
+  }
+  u_trial_ = u_;
+  for (int d = 0; d < nd; ++d) {
+    u_trial_[d] += w[d];
+    if (fidx[d] >= 0) u_trial_[d] += x[fidx[d]];
+  }
+  double corr_rel = 1;
+  for (int it = 1; it <= opt_.max_iterations; ++it) {
     const auto t0 = Clock::now();
     for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
     const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
@@ -67,10 +95,9 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
       if (log) log("t=" + std::to_string(t_new) + ": " + std::to_string(failed) + " material points failed; cutting the step");
       return false;
     }
-    double rn = 0, fe = 0, fi = 0, dun = 0;
+    double rn = 0, fe = 0, fi = 0;
     for (int d = 0; d < nd; ++d) {
       fi += fint_[d] * fint_[d];
-      dun += du[d] * du[d];
       if (fidx[d] >= 0) {
         const double r = fext_[d] - fint_[d];
         R[fidx[d]] = r;
@@ -79,38 +106,28 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
       }
     }
     rn = std::sqrt(rn);
+    if (!std::isfinite(rn)) return false;
     const double ref = std::max({std::sqrt(fe), std::sqrt(fi), 1e-300});
     const double res_rel = rn / ref;
-    if (!std::isfinite(rn)) return false;
     if (log) {
       std::ostringstream s;
       s << "t=" << t_new << " it=" << it << " |R|/ref=" << res_rel << " |du|/|u_step|=" << corr_rel;
       log(s.str());
     }
-    const bool res_ok = res_rel <= opt_.tol_residual || rn == 0;
-    const bool corr_ok = (it > 0 && corr_rel <= opt_.tol_displacement) || (rn == 0);
-    if (res_ok && corr_ok) {
+    if ((res_rel <= opt_.tol_residual || rn == 0) && corr_rel <= opt_.tol_displacement) {
       rep.iterations = it;
       rep.residual = res_rel;
-      rep.correction = it > 0 ? corr_rel : 0;
+      rep.correction = corr_rel;
       return true;
     }
     if (it == opt_.max_iterations) break;
-    tangent_.assemble(tangents_);
-    const auto t1 = Clock::now();
-    if (!lin_->solve(tangent_.matrix(), R, x)) {
-      if (log) log("t=" + std::to_string(t_new) + ": tangent factorization failed; cutting the step");
-      return false;
-    }
-    const auto t2 = Clock::now();
-    t_asm_ = std::chrono::duration<double>(t1 - t0).count();
-    t_solve_ = std::chrono::duration<double>(t2 - t1).count();
-    double xn = 0;
+    t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!solve("iteration")) return false;
+    double xn = 0, dn = 0;
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) { u_trial_[d] += x[fidx[d]]; xn += x[fidx[d]] * x[fidx[d]]; }
-    double dn = 0;
     for (int d = 0; d < nd; ++d) dn += (u_trial_[d] - u_[d]) * (u_trial_[d] - u_[d]);
-    corr_rel = std::sqrt(xn) / std::max(std::sqrt(dn), 1e-300);
+    corr_rel = dn > 0 ? std::sqrt(xn / dn) : (xn > 0 ? 1.0 : 0.0);
   }
   if (log) log("t=" + std::to_string(t_new) + ": no convergence in " + std::to_string(opt_.max_iterations) + " iterations; cutting the step");
   return false;

@@ -31,7 +31,7 @@ struct NewtonOptions {
 
 struct NewtonStepReport {
   double t = 0, dt = 0;
-  int iterations = 0;  // linear solves of the accepted step
+  int iterations = 0;  // linear solves of the accepted step (predictor included)
   int cuts = 0;        // step cuts before acceptance
   double residual = 0, correction = 0;  // relative values at convergence
 };
@@ -62,7 +62,8 @@ class NewtonSolver {
   // Optional log of every iteration ("t=... it=... |R|=... |du|=...").
   std::function<void(const std::string&)> log;
 
-  // Timings of the last iteration (benchmark): assembly (force + tangent) and solve, s.
+  // Timings of the last iteration (benchmark): assembly (internal force + tangent) and
+  // linear solve (factorization + substitution), s.
   double last_assembly_seconds() const { return t_asm_; }
   double last_solve_seconds() const { return t_solve_; }
 

@@ -1,0 +1,49 @@
+#pragma once
+// HDF5 + XDMF output of an FE run (DESIGN.md §10), through core::H5File / core::write_xdmf:
+//   /meta                         run attributes (core::write_run_meta)
+//   /mesh/nodes (n,2), /mesh/connectivity (e,npe), attribute element_type
+//   /series/<name>                1-D, one entry per call of series()
+//   /fields/<k>/displacement (n,2), velocity (n,2)             nodal
+//   /fields/<k>/stress (e,gp,4), strain (e,gp,4)               Gauss points, (xx,yy,xy,zz)
+//   /fields/<k>/plastic_strain (e,gp)                          accumulated equivalent
+//   /fields/<k>/cell/<name> (e)   element averages indexed by run.xmf for ParaView:
+//        sxx syy sxy szz von_mises strain_invariant (sqrt of J2 of the strain deviator)
+//        plastic_strain
+// attribute time on /fields/<k>. The XDMF index is rewritten after every output.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/h5_file.hpp"
+#include "core/xdmf.hpp"
+#include "fem/model.hpp"
+
+namespace fdem::fem {
+
+class FeOutput {
+ public:
+  // Creates dir/run.h5 and dir/run.xmf, writes /meta and /mesh.
+  FeOutput(const std::string& dir, const FeModel& model, const std::string& case_path,
+           const std::string& case_text, int threads);
+  void write_fields(double time, std::span<const double> u, std::span<const double> v,
+                    std::span<const MaterialState> states);
+  void series(const std::string& name, double value) { h5_.append("/series/" + name, value); }
+  void status(const std::string& s) { h5_.attribute("/meta", "status", s); }
+  void flush() { h5_.flush(); }
+  void close() { h5_.close(); }
+  int n_outputs() const { return static_cast<int>(steps_.size()); }
+  const std::string& h5_path() const { return h5_.path(); }
+
+ private:
+  const FeModel* model_;
+  core::H5File h5_;
+  std::string xmf_;
+  std::vector<core::XdmfStep> steps_;
+};
+
+// Von Mises stress of (xx, yy, xy, zz) and sqrt(J2) of a strain deviator (xx, yy, xy, zz).
+double von_mises(const Vec4& s);
+double strain_invariant(const Vec4& e);
+
+}  // namespace fdem::fem
