@@ -74,7 +74,7 @@ struct CaseSpec {
   double t_end = 1;
   NewtonOptions newton;
   ExplicitOptions expl;
-  int every = 1;
+  int every = 1, series_every = 1;
   std::vector<ProbeSpec> probes;
   bool log_iterations = false;
 };
@@ -221,6 +221,7 @@ CaseSpec read_case(Section& root) {
   {
     Section s = root.child("output", false, "what to write");
     c.every = static_cast<int>(s.integer("every", 1, Range::closed(1, 1e9), "write fields every this many steps (and the last)"));
+    c.series_every = static_cast<int>(s.integer("series_every", 1, Range::closed(1, 1e9), "explicit: append to /series every this many steps"));
     for (auto& p : s.children("probes", false, "node sets whose mean displacement and summed internal force (reaction) go to /series")) {
       ProbeSpec ps;
       ps.name = p.text("name", std::nullopt, "series prefix: <name>_ux, _uy, _fx, _fy");
@@ -335,14 +336,18 @@ Loads build_loads(const CaseSpec& c, const Mesh& mesh) {
 struct Probe { std::string name; std::vector<int> nodes; };
 
 void write_probes(FeOutput& out, const std::vector<Probe>& probes, std::span<const double> u,
-                  std::span<const double> f) {
+                  std::span<const double> f, std::span<const double> v = {}) {
   for (const auto& p : probes) {
-    double ux = 0, uy = 0, fx = 0, fy = 0;
+    double ux = 0, uy = 0, fx = 0, fy = 0, vx = 0, vy = 0;
     for (int n : p.nodes) { ux += u[2 * n]; uy += u[2 * n + 1]; fx += f[2 * n]; fy += f[2 * n + 1]; }
     out.series(p.name + "_ux", ux / p.nodes.size());
     out.series(p.name + "_uy", uy / p.nodes.size());
     out.series(p.name + "_fx", fx);
     out.series(p.name + "_fy", fy);
+    if (v.empty()) continue;
+    for (int n : p.nodes) { vx += v[2 * n]; vy += v[2 * n + 1]; }
+    out.series(p.name + "_vx", vx / p.nodes.size());
+    out.series(p.name + "_vy", vy / p.nodes.size());
   }
 }
 
@@ -410,23 +415,22 @@ int run_explicit(const CaseSpec& c, const FeModel& model, const Loads& loads,
     out.series("external_work", e.external);
     out.series("damping", e.damping);
     out.series("energy_balance", e.balance());
-    write_probes(out, probes, s.displacement(), s.internal_force());
+    write_probes(out, probes, s.displacement(), s.internal_force(), s.velocity());
   };
   auto fields = [&]() { out.write_fields(s.time(), s.displacement(), s.velocity(), s.states()); };
   record();
   fields();
   for (long long n = 1; n <= nsteps; ++n) {
     s.step();
-    if (n % c.every == 0 || n == nsteps) {
-      if (!s.finite()) {
-        out.status("failed");
-        out.close();
-        throw RunError("explicit run became unstable (non-finite displacement) at step " +
-                       std::to_string(n) + ", t=" + std::to_string(s.time()) + " s");
-      }
-      record();
-      fields();
+    const bool f_out = n % c.every == 0 || n == nsteps, s_out = n % c.series_every == 0 || n == nsteps;
+    if ((f_out || s_out) && !s.finite()) {
+      out.status("failed");
+      out.close();
+      throw RunError("explicit run became unstable (non-finite displacement) at step " +
+                     std::to_string(n) + ", t=" + std::to_string(s.time()) + " s");
     }
+    if (s_out) record();
+    if (f_out) fields();
     progress.update(n, s.time());
     if (core::interrupted()) {
       record();

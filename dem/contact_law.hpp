@@ -56,6 +56,11 @@ struct ContactKinematics {
   double wrel;   // omega_j - omega_i
   double m_eff;
   double r_eff;
+  // Energy bookkeeping only: the relative velocities predicted at the full step,
+  // v_{n+1} ~ v_{n+1/2} + dt/2 a_n. A force evaluated with v_{n+1/2} acts over the interval
+  // [n+1/2, n+3/2] of velocity Verlet, so its power is F . v_{n+1}; using v_{n+1/2} instead
+  // makes an O(dt) error in the dissipation integrals, this an O(dt^2) one.
+  double vn_full = 0, vt_full = 0, wrel_full = 0;
 };
 
 struct ContactForce {
@@ -75,10 +80,12 @@ struct ContactLaw {
   inline ContactForce force(const ContactKinematics& k, ContactState& s, double dt) const {
     ContactForce out;
     if (!s.bonded && k.delta <= 0.0) {  // open contact: history is forgotten
+      if constexpr (Energy) forget_energy(s, out);
       s.ut = 0.0;
       s.theta_r = 0.0;
       return out;
     }
+    const double ut_old = s.ut, th_old = s.theta_r;
     double cn = 0.0, ct = 0.0;
     if (p.damping == Damping::Restitution) {
       cn = zeta2 * std::sqrt(k.m_eff * p.kn);
@@ -110,21 +117,25 @@ struct ContactLaw {
     }
     if (!s.bonded && p.no_tension && fn < 0.0) fn = 0.0;
     s.ut = ut_trial;
+    bool slipped = false;
     if (capped_by_friction) {
       const double limit = p.mu * std::fabs(fn);
       if (std::fabs(ft) > limit) {  // Coulomb slip: scale back, reset u_t consistently
         const double ft_new = std::copysign(limit, ft);
-        s.ut = -(ft_new + ct * k.vt) / p.kt;
-        if constexpr (Energy) out.d_friction = limit * std::fabs(ut_trial - s.ut);
+        slipped = true;
+        s.ut = p.kt > 0 ? -(ft_new + ct * k.vt) / p.kt : 0.0;
         ft = ft_new;
+        // Work done on the contact by the sliding minus what its spring stored (this also
+        // counts the spring energy lost when a falling f_n lowers the cap).
+        if constexpr (Energy)
+          out.d_friction = -ft * k.vt_full * dt - 0.5 * p.kt * (s.ut * s.ut - ut_old * ut_old);
       }
     }
     if constexpr (Energy) {
       // Power of the viscous force actually applied: when the no-tension clip cuts the
       // damping short, only fn - fn_el of it acts (and the spring energy is lost with it).
-      out.d_viscous = -(fn - fn_el) * k.vn * dt;
-      if (!(capped_by_friction && std::fabs(ft) >= p.mu * std::fabs(fn) && out.d_friction > 0))
-        out.d_viscous += ct * k.vt * k.vt * dt;
+      out.d_viscous = -(fn - fn_el) * k.vn_full * dt;
+      if (!slipped) out.d_viscous += ct * k.vt * k.vt_full * dt;  // (slip counts it already)
     }
     if (p.kr > 0.0) {
       const double th_trial = s.theta_r + k.wrel * dt;
@@ -134,13 +145,20 @@ struct ContactLaw {
       if (std::fabs(mr) > limit) {
         mr = std::copysign(limit, mr);
         s.theta_r = -mr / p.kr;
-        if constexpr (Energy) out.d_rolling = limit * std::fabs(th_trial - s.theta_r);
+        if constexpr (Energy)
+          out.d_rolling = -mr * k.wrel_full * dt - 0.5 * p.kr * (s.theta_r * s.theta_r - th_old * th_old);
       }
       out.mr = mr;
     }
     out.fn = fn;
     out.ft = ft;
     return out;
+  }
+
+  // A contact that opens forgets its springs: their energy is dissipated.
+  void forget_energy(const ContactState& s, ContactForce& out) const {
+    out.d_friction += 0.5 * p.kt * s.ut * s.ut;
+    if (p.kr > 0.0) out.d_rolling += 0.5 * p.kr * s.theta_r * s.theta_r;
   }
 
   // Elastic energy stored in a contact (J per unit thickness).

@@ -14,6 +14,10 @@ namespace {
 
 constexpr int kPairStride = 9;  // friction, viscous, rolling, bond, sxx, sxy, syx, syy, broken
 
+// Below this many blocks a step is a few microseconds of work, less than the cost of
+// waking a second thread: run serially (same results, by construction).
+constexpr int kMinParallelBlocks = 8;
+
 int n_blocks(std::size_t n) { return static_cast<int>((n + kBlock - 1) / kBlock); }
 
 // Closest point of wall w to (x, y): returns the squared distance and the vector d from the
@@ -208,6 +212,11 @@ void DemSystem::pair_forces() {
   const double* __restrict pw = p.omega.data();
   const double* __restrict pr = p.r.data();
   const double* __restrict pm = p.m.data();
+  const double* __restrict pfx = p.fx.data();  // forces of the previous step (energy only)
+  const double* __restrict pfy = p.fy.data();
+  const double* __restrict ptq = p.t.data();
+  const double* __restrict pim = p.inv_m.data();
+  const double* __restrict piI = p.inv_I.data();
   const std::int32_t* __restrict start = pairs_.start.data();
   const std::int32_t* __restrict pj = pairs_.j.data();
   const std::int8_t* __restrict psx = pairs_.sx.data();
@@ -223,7 +232,7 @@ void DemSystem::pair_forces() {
   const bool has_rolling = law.p.kr > 0;
   double* part = partial_.data();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
     double acc[kPairStride] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
@@ -243,7 +252,15 @@ void DemSystem::pair_forces() {
         const double d2 = dx * dx + dy * dy;
         ContactState& s = st[q];
         if (d2 >= rs * rs && !s.bonded) {  // open: the common case for a Verlet list
-          if (s.ut != 0.0 || s.theta_r != 0.0) s = ContactState{};  // write only if needed
+          if (s.ut != 0.0 || s.theta_r != 0.0) {  // write only if needed
+            if constexpr (Energy) {
+              ContactForce lost;
+              lw.forget_energy(s, lost);
+              acc[0] += lost.d_friction;
+              acc[2] += lost.d_rolling;
+            }
+            s = ContactState{};
+          }
           ofx[q] = ofy[q] = oti[q] = otj[q] = 0.0;
           continue;
         }
@@ -263,6 +280,20 @@ void DemSystem::pair_forces() {
         k.wrel = pw[j] - wi;
         k.m_eff = mi * mj / (mi + mj);
         k.r_eff = has_rolling ? ri * rj / rs : 0.0;
+        if constexpr (Energy) {
+          // Full-step velocities predicted with the previous accelerations (see ContactKinematics).
+          const double pvxj = pvx[j] + 0.5 * step * pfx[j] * pim[j], pvyj = pvy[j] + 0.5 * step * pfy[j] * pim[j];
+          const double pvxi = vxi + 0.5 * step * pfx[i] * pim[i], pvyi = vyi + 0.5 * step * pfy[i] * pim[i];
+          const double pwj = pw[j] + 0.5 * step * ptq[j] * piI[j], pwi = wi + 0.5 * step * ptq[i] * piI[i];
+          double ux = pvxj - pvxi, uy = pvyj - pvyi;
+          if constexpr (B == Boundary::Periodic) {
+            ux += L(0, 0) * dx + L(0, 1) * dy;
+            uy += L(1, 0) * dx + L(1, 1) * dy;
+          }
+          k.vn_full = ux * nx + uy * ny;
+          k.vt_full = -ux * ny + uy * nx - (pwi * ri + pwj * rj);
+          k.wrel_full = pwj - pwi;
+        }
         const ContactForce f = lw.force<Energy>(k, s, step);
         const double fx = f.fn * nx - f.ft * ny;
         const double fy = f.fn * ny + f.ft * nx;
@@ -340,7 +371,7 @@ void DemSystem::gather_and_kick(bool kick) {
   const ContactLaw& wlaw = wall_law;
   const double step = dt;
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
     double* acc = part + b * stride;
     for (std::size_t k = 0; k < stride; ++k) acc[k] = 0.0;
@@ -364,7 +395,14 @@ void DemSystem::gather_and_kick(bool kick) {
         ContactState& s = ws[iw * n + i];
         const double ri = p.r[i];
         if (d2 >= ri * ri) {
-          if (s.ut != 0.0 || s.theta_r != 0.0) s = ContactState{};
+          if (s.ut != 0.0 || s.theta_r != 0.0) {
+            if constexpr (Energy) {
+              ContactForce lost;
+              wlaw.forget_energy(s, lost);
+              acc[3 * iw + 2] += lost.d_friction + lost.d_rolling;
+            }
+            s = ContactState{};
+          }
           continue;
         }
         double nx, ny;
@@ -385,6 +423,13 @@ void DemSystem::gather_and_kick(bool kick) {
         k.wrel = w[i];
         k.m_eff = m[i];
         k.r_eff = ri;
+        if constexpr (Energy) {
+          const double ux = dvx + 0.5 * step * fx[i] * im[i], uy = dvy + 0.5 * step * fy[i] * im[i];
+          const double wf = w[i] + 0.5 * step * tq[i] * iI[i];
+          k.vn_full = ux * nx + uy * ny;
+          k.vt_full = -ux * ny + uy * nx - wf * ri;
+          k.wrel_full = wf;
+        }
         const ContactForce f = wlaw.force<Energy>(k, s, step);
         const double cfx = f.fn * nx - f.ft * ny, cfy = f.fn * ny + f.ft * nx;
         Fx += cfx;
@@ -397,14 +442,15 @@ void DemSystem::gather_and_kick(bool kick) {
       }
       Fx += m[i] * gx;
       Fy += m[i] * gy;
+      double dFx = 0, dFy = 0, dT = 0;
       if (alpha > 0) {  // Cundall: F - alpha |F| sign(v), per component
         funbal_[i] = std::sqrt(Fx * Fx + Fy * Fy);  // fx, fy will hold the damped force
-        const double dFx = alpha * std::fabs(Fx), dFy = alpha * std::fabs(Fy), dT = alpha * std::fabs(T);
-        if constexpr (Energy)
-          acc[3 * nw] += (dFx * std::fabs(vx[i]) + dFy * std::fabs(vy[i]) + dT * std::fabs(w[i])) * step;
-        Fx -= std::copysign(dFx, vx[i]);
-        Fy -= std::copysign(dFy, vy[i]);
-        T -= std::copysign(dT, w[i]);
+        dFx = std::copysign(alpha * std::fabs(Fx), vx[i]);
+        dFy = std::copysign(alpha * std::fabs(Fy), vy[i]);
+        dT = std::copysign(alpha * std::fabs(T), w[i]);
+        Fx -= dFx;
+        Fy -= dFy;
+        T -= dT;
       }
       fx[i] = Fx;
       fy[i] = Fy;
@@ -414,6 +460,9 @@ void DemSystem::gather_and_kick(bool kick) {
         vy[i] += hdt * Fy * im[i];
         w[i] += hdt * T * iI[i];
       }
+      // The damping force acts over [n+1/2, n+3/2]: its power is taken with v_{n+1}.
+      if constexpr (Energy)
+        if (alpha > 0) acc[3 * nw] += (dFx * vx[i] + dFy * vy[i] + dT * w[i]) * step;
     }
   }
   auto& old = wall_force_old_;
@@ -485,7 +534,7 @@ void DemSystem::step() {
   const double* __restrict yr = yref_.data();
   const double step_dt = dt;
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
     double maxd2 = 0, wg = 0;
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
