@@ -296,6 +296,12 @@ DemCase read_case(Section root, const std::string& case_dir) {
     o.finish();
   }
   root.finish();
+  for (std::size_t k = 0; k < c.stages.size(); ++k)
+    if (c.stages[k].bond && !root.describing() &&
+        !(c.contact.bond_normal_strength > 0 && c.contact.bond_shear_strength > 0))
+      throw InputError(root.file() + ": $.stages[" + std::to_string(k) +
+                       "].bond: bonds need contact.bond_normal_strength and bond_shear_strength > 0 "
+                       "(a bond of zero strength breaks at once)");
   // Walls are named in stages: check the names now, before anything runs.
   for (std::size_t k = 0; k < c.stages.size(); ++k)
     for (const auto& ws : c.stages[k].walls) {
@@ -535,7 +541,12 @@ int run_dem_case(const core::Json& root, const RunOptions& opts) {
       apply_stage(s, st, c);
       bool reached = false;
       for (std::int64_t n = 0; n < stage_steps[k]; ++n) {
-        s.step();
+        try {
+          s.step();
+        } catch (const RunError&) {
+          out.series(series_row(s, static_cast<int>(k), h0));  // the last state, for diagnosis
+          throw;
+        }
         ++done;
         if (s.steps() % c.interval == 0) {
           out.series(series_row(s, static_cast<int>(k), h0));

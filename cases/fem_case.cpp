@@ -79,14 +79,14 @@ struct CaseSpec {
   bool log_iterations = false;
 };
 
-FunctionSpec read_function(Section& s, const std::string& unit) {
+FunctionSpec read_function(Section& s, const std::string& unit, std::optional<double> fallback) {
   FunctionSpec f;
   f.kind = s.choice("function", {"constant", "ramp", "table"}, "constant",
                     "time/load-factor function of the value: constant, ramp from 0 at t = 0 to "
                     "value at t_ramp, or piecewise-linear table (t, v)");
   if (s.describing() || f.kind != "table")
-    f.value = s.real("value", s.describing() ? std::optional<double>(0.0) : std::nullopt,
-                     Range::any(), unit, "amplitude (constant and ramp)");
+    f.value = s.real("value", fallback, Range::any(), unit,
+                     "amplitude (constant and ramp); required except for traction (default 1)");
   if (s.describing() || f.kind == "ramp")
     f.t_ramp = s.real("t_ramp", 1.0, Range::positive(), "s", "end of the ramp (time or load factor)");
   if (s.describing() || f.kind == "table") {
@@ -192,8 +192,8 @@ CaseSpec read_case(Section& root) {
       b.component = s.choice("component", {"x", "y"}, std::nullopt, "displacement/velocity: component");
     if (s.describing() || b.type == "traction")
       b.traction = s.vec2("traction", std::nullopt, Range::any(), "Pa", "traction: vector, times the function value");
-    b.f = read_function(s, b.type == "displacement" ? "m" : b.type == "velocity" ? "m/s" : b.type == "pressure" ? "Pa" : "");
-    if (!s.describing() && b.type == "traction" && b.f.kind == "constant" && !s.has("value")) b.f.value = 1;
+    b.f = read_function(s, b.type == "displacement" ? "m" : b.type == "velocity" ? "m/s" : b.type == "pressure" ? "Pa" : "",
+                        b.type == "traction" ? std::optional<double>(1.0) : std::nullopt);
     s.finish();
     c.boundary.push_back(b);
   }

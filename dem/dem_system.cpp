@@ -100,9 +100,10 @@ void DemSystem::prepare() {
                          w.name + " by more than half its radius at the start");
     }
   }
+  rmin_ = *std::min_element(particles.r.begin(), particles.r.end());
   wall_state_.assign(walls.size() * n, ContactState{});
   funbal_.assign(n, 0.0);
-  partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 1), 0.0);
+  partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 3), 0.0);
   ledger_ = EnergyLedger{};
   pairs_ = PairList{};
   rebuild();
@@ -536,7 +537,7 @@ void DemSystem::step() {
 
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
-    double maxd2 = 0, wg = 0;
+    double maxd2 = 0, wg = 0, maxu2 = 0;
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
     for (int i = b * kBlock; i < i_end; ++i) {
       vx[i] += hdt * fx[i] * im[i];
@@ -553,15 +554,24 @@ void DemSystem::step() {
       wg += m[i] * (gx * ux + gy * uy);  // exact work of gravity: m g . (x_{n+1} - x_n)
       const double ex = x[i] - xr[i], ey = y[i] - yr[i];
       maxd2 = std::max(maxd2, ex * ex + ey * ey);
+      maxu2 = std::max(maxu2, ux * ux + uy * uy);
     }
-    part[2 * b] = maxd2;
-    part[2 * b + 1] = wg;
+    part[3 * b] = maxd2;
+    part[3 * b + 1] = wg;
+    part[3 * b + 2] = maxu2;
   }
-  double maxd2 = 0, wg = 0;
+  double maxd2 = 0, wg = 0, maxu2 = 0;
   for (int b = 0; b < nb; ++b) {
-    maxd2 = std::max(maxd2, part[2 * b]);
-    wg += part[2 * b + 1];
+    maxd2 = std::max(maxd2, part[3 * b]);
+    wg += part[3 * b + 1];
+    maxu2 = std::max(maxu2, part[3 * b + 2]);
   }
+  // A disk that moves more than half the smallest radius in one step can jump over a
+  // contact (or through a wall) unseen: stop instead of giving silently wrong physics.
+  if (!(maxu2 <= 0.25 * rmin_ * rmin_))
+    throw RunError("a disk moved " + std::to_string(std::sqrt(maxu2)) + " m in one step at step " +
+                   std::to_string(steps_ + 1) + ", more than half the smallest radius (" +
+                   std::to_string(0.5 * rmin_) + " m): velocities are too high for dt, or the run blew up");
   Mat2 stress_before = stress_;
   double area_before = boundary == Boundary::Periodic ? cell.area() : 0.0;
   if (boundary == Boundary::Periodic) cell.advance(dt);

@@ -121,6 +121,7 @@ class DemSystem {
   double time_ = 0;
   std::int64_t steps_ = 0, rebuilds_ = 0, broken_bonds_ = 0;
   double initial_energy_ = 0;
+  double rmin_ = 0;
   Mat2 stress_ = Mat2::Zero();
   bool need_stress_ = false;
   bool rebuild_requested_ = false;

@@ -9,3 +9,11 @@ foreach(src ${dem_tests})
     fdem_test(dem_${name} SOURCES ${src} LIBS fdem_cases)
   endif()
 endforeach()
+
+# Ctrl-C and SIGTERM keep the output valid (the default case, stopped after 3 s).
+foreach(sig INT TERM)
+  add_test(NAME DemInterruptBySIG${sig}KeepsOutputValid
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:fdem>
+            ${PROJECT_SOURCE_DIR}/cases/dem_settle/case.json ${sig})
+  set_tests_properties(DemInterruptBySIG${sig}KeepsOutputValid PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
