@@ -33,6 +33,15 @@ FeOutput::FeOutput(const std::string& dir, const FeModel& model, const std::stri
   h5_.write("/mesh/connectivity", c,
             {static_cast<std::uint64_t>(m.n_elements()), static_cast<std::uint64_t>(m.npe())});
   h5_.attribute("/mesh", "element_type", element_name(m.type));
+  std::vector<double> gp(static_cast<std::size_t>(model.n_points()) * 2);
+  for (int e = 0; e < model.n_elements(); ++e)
+    for (int g = 0; g < model.ngp(); ++g) {
+      const Vec2 p = model.point(e, g);
+      gp[2 * (static_cast<std::size_t>(e) * model.ngp() + g)] = p[0];
+      gp[2 * (static_cast<std::size_t>(e) * model.ngp() + g) + 1] = p[1];
+    }
+  h5_.write("/mesh/gauss_points", gp,
+            {static_cast<std::uint64_t>(model.n_elements()), static_cast<std::uint64_t>(model.ngp()), 2});
   h5_.attribute("/mesh", "gauss_points", static_cast<std::int64_t>(model.ngp()));
   for (const auto& [name, s] : m.node_sets) {
     std::vector<std::int64_t> v(s.begin(), s.end());

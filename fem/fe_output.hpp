@@ -1,7 +1,8 @@
 #pragma once
 // HDF5 + XDMF output of an FE run (DESIGN.md §10), through core::H5File / core::write_xdmf:
 //   /meta                         run attributes (core::write_run_meta)
-//   /mesh/nodes (n,2), /mesh/connectivity (e,npe), attribute element_type
+//   /mesh/nodes (n,2), /mesh/connectivity (e,npe), attribute element_type,
+//   /mesh/gauss_points (e,gp,2), /mesh/node_sets/<name>
 //   /series/<name>                1-D, one entry per call of series()
 //   /fields/<k>/displacement (n,2), velocity (n,2)             nodal
 //   /fields/<k>/stress (e,gp,4), strain (e,gp,4)               Gauss points, (xx,yy,xy,zz)

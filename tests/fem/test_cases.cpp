@@ -1,0 +1,174 @@
+// The shipped FE cases run as tests (DESIGN.md §9: every example is also a test), and the
+// case-file reader rejects bad input with the file, the JSON path and the allowed range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "cases/run_options.hpp"
+#include "core/error.hpp"
+#include "core/h5_file.hpp"
+
+using namespace fdem;
+using fdem::core::Json;
+
+namespace {
+const std::string kCases = std::string(FDEM_SOURCE_DIR) + "/cases/";
+
+std::string text_of(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+cases::RunOptions options(const std::string& case_path, const std::string& out) {
+  cases::RunOptions o;
+  o.case_path = case_path;
+  o.case_text = text_of(case_path);
+  o.out_dir = ::testing::TempDir() + "/" + out;
+  o.progress = false;
+  return o;
+}
+
+std::string run_case(const std::string& name) {
+  const std::string p = kCases + name + "/case.json";
+  const auto o = options(p, name);
+  EXPECT_EQ(cases::run_fem_case(core::load_json_file(p), o), 0);
+  return o.out_dir + "/run.h5";
+}
+
+// Runs a modified copy of a case; returns the InputError message ("" if none).
+std::string error_of(const std::string& base, const std::function<void(Json&)>& edit) {
+  const std::string p = kCases + base + "/case.json";
+  Json j = core::load_json_file(p);
+  edit(j);
+  const std::string tmp = ::testing::TempDir() + "/bad_" + base + ".json";
+  std::ofstream(tmp) << j.dump(1);
+  try {
+    cases::run_fem_case(j, options(tmp, "bad_" + base));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+#define EXPECT_HAS(s, sub) EXPECT_NE((s).find(sub), std::string::npos) << (s)
+}  // namespace
+
+TEST(FeCases, LameCaseMatchesClosedForm) {
+  core::H5File f(run_case("fe_lame"), core::H5File::Mode::Read);
+  // Inner-wall radial displacement (mean of the inner nodes' |u|) against Lamé.
+  const double a = 0.007, b = 0.043, p = 1e5, E = 1e8, nu = 0.3;
+  const double A = p * a * a / (b * b - a * a), B = p * a * a * b * b / (b * b - a * a);
+  const double ur = (1 + nu) / E * ((1 - 2 * nu) * A * a + B / a);
+  const auto ux = f.read_doubles("/series/inner_ux"), uy = f.read_doubles("/series/inner_uy");
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "completed");
+  EXPECT_TRUE(f.exists("/fields/1/displacement"));
+  EXPECT_TRUE(f.exists("/mesh/gauss_points"));
+  // Mean of u over the bore nodes = u_r times the mean of (cos, sin) over them; compare |u|.
+  const auto nodes = f.read_ints("/mesh/node_sets/inner");
+  const auto x = f.read_doubles("/mesh/nodes"), u = f.read_doubles("/fields/1/displacement");
+  for (auto n : nodes) EXPECT_NEAR(std::hypot(u[2 * n], u[2 * n + 1]) / ur, 1.0, 0.005);
+  (void)ux; (void)uy; (void)x;
+}
+
+TEST(FeCases, CantileverCaseTipNearTimoshenko) {
+  core::H5File f(run_case("fe_cantilever"), core::H5File::Mode::Read);
+  const double P = 1e5, L = 8, D = 1, E = 2.1e11, nu = 0.3, I = D * D * D / 12;
+  const double tip = -P * L * L * L / (3 * E * I) - P * (4 + 5 * nu) * D * D * L / (24 * E * I);
+  const double uy = f.read_doubles("/series/tip_uy").back();
+  // Clamped end instead of the closed form's end conditions: within 1% (stiffer).
+  EXPECT_NEAR(uy / tip, 1.0, 0.01);
+  EXPECT_LT(uy / tip, 1.0);
+}
+
+TEST(FeCases, WaveCaseArrivalAndEnergyBalance) {
+  core::H5File f(run_case("fe_wave"), core::H5File::Mode::Read);
+  const auto t = f.read_doubles("/series/time");
+  const auto v4 = f.read_doubles("/series/x4_vx"), v8 = f.read_doubles("/series/x8_vx");
+  auto arrival = [&](const std::vector<double>& v) {
+    for (std::size_t k = 1; k < v.size(); ++k)
+      if (v[k] >= 0.05) return t[k - 1] + (0.05 - v[k - 1]) / (v[k] - v[k - 1]) * (t[k] - t[k - 1]);
+    return static_cast<double>(NAN);
+  };
+  const double c = 4.0 / (arrival(v8) - arrival(v4));
+  EXPECT_NEAR(c / std::sqrt(2e8 / 2000), 1.0, 0.01);
+  const double bal = f.read_doubles("/series/energy_balance").back();
+  const double ext = f.read_doubles("/series/external_work").back();
+  EXPECT_LT(std::abs(bal), 1e-3 * ext);
+}
+
+TEST(FeCases, FootingCaseReachesPrandtlWithinFivePercent) {
+  core::H5File f(run_case("fe_footing"), core::H5File::Mode::Read);
+  const double q = -f.read_doubles("/series/footing_fy").back() / 1.0;
+  EXPECT_NEAR(q / ((2 + M_PI) * 1e4), 1.0, 0.05);
+  EXPECT_GT(f.read_doubles("/series/iterations").size(), 5u);
+}
+
+TEST(FeCaseErrors, UnknownKeyIsRejectedWithItsPath) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["mesh"]["n_radail"] = 3; });
+  EXPECT_HAS(m, "bad_fe_lame.json: $.mesh.n_radail: unknown key");
+}
+TEST(FeCaseErrors, OutOfRangeValueNamesTheRange) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["materials"][0]["nu"] = 0.7; });
+  EXPECT_HAS(m, "$.materials[0].nu: value 0.7 is outside the allowed range [-0.999, 0.5)");
+}
+TEST(FeCaseErrors, UnknownSetNamesTheKnownSets) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["boundary"][2]["set"] = "bore"; });
+  EXPECT_HAS(m, "$.boundary[2].set: unknown edge set \"bore\"");
+  EXPECT_HAS(m, "known edge sets: bottom, inner, left, outer");
+}
+TEST(FeCaseErrors, UnknownElementSetForMaterial) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["materials"][0]["elements"] = "steel"; });
+  EXPECT_HAS(m, "$.materials[0].elements: unknown element set \"steel\"");
+}
+TEST(FeCaseErrors, ExplicitStepAboveStableLimitIsRefused) {
+  const auto m = error_of("fe_wave", [](Json& j) { j["explicit"]["dt"] = 1e-3; });
+  EXPECT_HAS(m, "explicit time step dt=0.001 s exceeds the stable limit");
+}
+TEST(FeCaseErrors, DilatancyAboveFrictionIsRejected) {
+  const auto m = error_of("fe_footing", [](Json& j) { j["materials"][0]["dilatancy_deg"] = 10; });
+  EXPECT_HAS(m, "$.materials[0].dilatancy_deg: must not exceed friction_deg");
+}
+TEST(FeCaseErrors, MohrCoulombInPlaneStressIsRejected) {
+  const auto m = error_of("fe_footing", [](Json& j) { j["analysis"]["plane"] = "stress"; });
+  EXPECT_HAS(m, "$.materials[0].model: mohr_coulomb is plane strain only");
+}
+TEST(FeCaseErrors, TableTimesMustIncrease) {
+  const auto m = error_of("fe_footing", [](Json& j) {
+    auto& b = j["boundary"][4];
+    b.erase("value"); b.erase("t_ramp");
+    b["function"] = "table"; b["table_t"] = {0, 1, 0.5}; b["table_v"] = {0, -0.01, -0.02};
+  });
+  EXPECT_HAS(m, "$.boundary[4].table_t: times must be strictly increasing");
+}
+TEST(FeCaseErrors, UnknownChoiceListsTheAllowedValues) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["mesh"]["element"] = "Q9"; });
+  EXPECT_HAS(m, "$.mesh.element: unknown value \"Q9\", allowed: T3 | T6 | Q4 | Q8");
+}
+TEST(FeCaseErrors, MissingMeshFileIsNamed) {
+  const auto m = error_of("fe_lame", [](Json& j) {
+    j["mesh"] = Json{{"generator", "gmsh"}, {"file", "nothere.msh"}};
+  });
+  EXPECT_HAS(m, "nothere.msh: cannot open the mesh file");
+}
+TEST(FeCaseErrors, GmshCaseWithUnknownPhysicalGroup) {
+  const auto m = error_of("fe_lame", [](Json& j) {
+    j["mesh"] = Json{{"generator", "gmsh"},
+                     {"file", std::string(FDEM_SOURCE_DIR) + "/tests/fem/data/square_q8.msh"}};
+    j["boundary"][0]["set"] = "floor";
+  });
+  EXPECT_HAS(m, "$.boundary[0].set: unknown node set \"floor\" in mesh");
+  EXPECT_HAS(m, "square_q8.msh");
+}
+TEST(FeCaseErrors, AnnulusOuterRadiusInsideInnerIsRejected) {
+  const auto m = error_of("fe_lame", [](Json& j) { j["mesh"]["r_outer"] = 0.005; });
+  EXPECT_HAS(m, "$.mesh.r_outer: must be larger than r_inner");
+}
+TEST(FeCases, DescribeListsEveryFeSection) {
+  const std::string d = cases::describe_fem_case();
+  for (const char* k : {"$.mesh.generator", "$.materials[].friction_deg", "$.boundary[].type",
+                        "$.explicit.rayleigh_beta", "$.static.dt_min", "$.output.probes[].set"})
+    EXPECT_HAS(d, k);
+}
