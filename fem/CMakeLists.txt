@@ -18,5 +18,6 @@ add_library(fdem_fem
   lumped_mass.cpp
   explicit_solver.cpp
   fe_output.cpp
-  gmsh_reader.cpp)
+  gmsh_reader.cpp
+  elastic_kernel.cpp)
 target_link_libraries(fdem_fem PUBLIC fdem_core)

@@ -53,6 +53,17 @@ std::vector<double> ExplicitSolver::velocity() const {
   return v;
 }
 
+std::span<const MaterialState> ExplicitSolver::states() const {
+  if (kernel_ && states_stale_) {
+    // Stresses of the total displacement from a stress-free state.
+    std::vector<MaterialState> zero(conv_.size());
+    std::vector<double> f(u_.size());
+    fem::internal_force(*model_, u_, zero, conv_, f, buf_);
+    states_stale_ = false;
+  }
+  return conv_;
+}
+
 bool ExplicitSolver::finite() const {
   double s = 0;
   for (std::size_t d = 0; d < u_.size(); ++d) s += u_[d] + vh_[d];
@@ -65,12 +76,20 @@ void ExplicitSolver::forces(double t) {
   fint_old_.swap(fint_);
   fext_old_.swap(fext_);
   fdamp_old_.swap(fdamp_);
-  fem::internal_force(m, du_, conv_, trial_, fint_, buf_);
-  conv_.swap(trial_);  // commit (materials' default commit is a copy)
+  if (kernel_) {
+    kernel_->apply(u_, fint_);  // f_int = K u (linear elastic, no states)
+    states_stale_ = true;
+  } else {
+    fem::internal_force(m, du_, conv_, trial_, fint_, buf_);
+    conv_.swap(trial_);  // commit (materials' default commit is a copy)
+  }
   loads_.external_force(t, fext_);
   for (int d = 0; d < nd; ++d) fext_[d] += extra_[d];
   const double al = opt_.rayleigh_alpha, be = opt_.rayleigh_beta;
-  if (be > 0) elastic_force(m, vh_, kv_, buf_);
+  if (be > 0) {
+    if (kernel_) kernel_->apply(vh_, kv_);
+    else elastic_force(m, vh_, kv_, buf_);
+  }
   for (int d = 0; d < nd; ++d) fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
 }
 
@@ -78,6 +97,11 @@ void ExplicitSolver::advance() {
   const FeModel& m = *model_;
   const int nd = m.n_dofs();
   if (!started_) {
+    // Fast kernel only for linear elastic models starting from a stress-free state.
+    bool stress_free = true;
+    for (const auto& st : conv_) stress_free = stress_free && st.stress.isZero(0) && st.strain.isZero(0);
+    if (opt_.fast_elastic && m.all_linear_elastic() && stress_free)
+      kernel_ = std::make_unique<ElasticForceKernel>(m);
     // a_0 from the initial state (zero strain unless initial states were set).
     for (int d = 0; d < nd; ++d) du_[d] = 0;
     forces(0.0);

@@ -16,7 +16,10 @@
 #include <span>
 #include <vector>
 
+#include <memory>
+
 #include "fem/assembly.hpp"
+#include "fem/elastic_kernel.hpp"
 #include "fem/loads.hpp"
 #include "fem/model.hpp"
 
@@ -28,6 +31,9 @@ struct ExplicitOptions {
   double rayleigh_alpha = 0;  // 1/s, mass-proportional
   double rayleigh_beta = 0;   // s, stiffness-proportional
   bool check_dt = true;       // refuse dt above the critical step (InputError)
+  // Linear-elastic models: f_int = K u with the coloured fast kernel (elastic_kernel.hpp)
+  // instead of material-state updates; stresses are computed only when states() is read.
+  bool fast_elastic = true;
 };
 
 struct Energies {
@@ -60,7 +66,8 @@ class ExplicitSolver {
   std::span<const double> external_force() const { return fext_; }
   std::span<const double> nodal_mass() const { return mass_; }
   std::span<double> extra_force() { return extra_; }  // added to F_ext at accelerate()
-  std::span<const MaterialState> states() const { return conv_; }
+  std::span<const MaterialState> states() const;  // current stresses/strains per Gauss point
+  bool uses_fast_kernel() const { return kernel_ != nullptr; }
   std::span<MaterialState> initial_states() { return conv_; }
   const Energies& energies() const { return en_; }
   const FeModel& model() const { return *model_; }
@@ -79,8 +86,10 @@ class ExplicitSolver {
   std::vector<double> mass_, inv_mass_;  // per dof
   std::vector<double> u_, vh_, a_, du_, fint_, fint_old_, fext_, fext_old_, fdamp_, fdamp_old_, extra_,
       kv_, react_old_;
-  std::vector<MaterialState> conv_, trial_;
-  ElementBuffer buf_;
+  mutable std::vector<MaterialState> conv_, trial_;
+  mutable ElementBuffer buf_;
+  mutable bool states_stale_ = false;
+  std::unique_ptr<ElasticForceKernel> kernel_;
   Energies en_;
 };
 

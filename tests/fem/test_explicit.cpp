@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "fem/explicit_solver.hpp"
+#include "fem/elastic_kernel.hpp"
 #include "fem/lumped_mass.hpp"
 #include "test_util.hpp"
 
@@ -199,4 +200,54 @@ TEST(Threads, ExplicitAndNewtonResultsIndependentOfThreadCount) {
   omp_set_num_threads(saved);
   EXPECT_TRUE(e1 == e2) << "explicit displacements differ between 1 and 2 threads";
   EXPECT_TRUE(n1 == n2) << "Newton displacements differ between 1 and 2 threads";
+}
+
+TEST(ElasticKernel, ColouredFastForceEqualsGenericInternalForce) {
+  for (auto t : {ElementType::Q4, ElementType::Q8, ElementType::T3}) {
+    RectangleSpec rs;
+    rs.type = t; rs.lx = 3; rs.ly = 2; rs.nx = 9; rs.ny = 7;
+    Mesh mesh = rectangle_mesh(rs);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> d(-0.08, 0.08);
+    for (auto& x : mesh.nodes)
+      if (x[0] > 0 && x[0] < 3 && x[1] > 0 && x[1] < 2) x += Vec2(d(rng) / 3, d(rng) / 3.5);
+    FeModel m(std::move(mesh), Integration::Default,
+              {std::make_shared<LinearElastic>(1e7, 0.3, 1000)});
+    // colouring: no two elements of one colour share a node
+    const auto colours = colour_elements(m);
+    for (const auto& col : colours) {
+      std::vector<int> seen(m.n_nodes(), 0);
+      for (int e : col)
+        for (int v : m.mesh().element(e)) EXPECT_EQ(seen[v]++, 0) << element_name(t);
+    }
+    std::vector<double> u(m.n_dofs()), f1(m.n_dofs()), f2(m.n_dofs());
+    for (auto& x : u) x = d(rng) * 1e-3;
+    ElasticForceKernel k(m);
+    k.apply(u, f1);
+    std::vector<MaterialState> c(m.n_points()), tr(m.n_points());
+    ElementBuffer buf;
+    internal_force(m, u, c, tr, f2, buf);
+    double err = 0, norm = 0;
+    for (int i = 0; i < m.n_dofs(); ++i) { err = std::max(err, std::abs(f1[i] - f2[i])); norm = std::max(norm, std::abs(f2[i])); }
+    EXPECT_LT(err, 1e-12 * norm) << element_name(t) << " colours " << k.n_colours();
+  }
+}
+
+TEST(Threads, ExplicitGeneralMaterialPathIndependentOfThreadCount) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    auto m = bar(ElementType::Q4, 40, 10, 4, 1, 1e7, 0.3, 1000);
+    Loads loads;
+    loads.dirichlet.push_back({m->mesh().node_sets.at("left"), 0, true, TimeFunction::ramp(1.0, 1e-3)});
+    ExplicitOptions o;
+    o.fast_elastic = false;
+    ExplicitSolver s(*m, loads, o);
+    for (int i = 0; i < 200; ++i) s.step();
+    EXPECT_FALSE(s.uses_fast_kernel());
+    return std::vector<double>(s.displacement().begin(), s.displacement().end());
+  };
+  const int saved = omp_get_max_threads();
+  const auto a = run(1), b = run(2);
+  omp_set_num_threads(saved);
+  EXPECT_TRUE(a == b);
 }

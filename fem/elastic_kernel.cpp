@@ -1,0 +1,165 @@
+#include "fem/elastic_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdem::fem {
+
+std::vector<std::vector<int>> colour_elements(const FeModel& m) {
+  const Mesh& mesh = m.mesh();
+  const int ne = m.n_elements(), npe = m.npe();
+  const auto off = m.node_offsets();
+  const auto ent = m.node_entries();
+  std::vector<int> colour(ne, -1);
+  std::vector<char> used;
+  int nc = 0;
+  for (int e = 0; e < ne; ++e) {
+    used.assign(nc + 1, 0);
+    for (int v : mesh.element(e))
+      for (int k = off[v]; k < off[v + 1]; ++k) {
+        const int o = ent[k] / npe;
+        if (colour[o] >= 0) used[colour[o]] = 1;
+      }
+    int c = 0;
+    while (used[c]) ++c;
+    colour[e] = c;
+    nc = std::max(nc, c + 1);
+  }
+  std::vector<std::vector<int>> out(nc);
+  for (int e = 0; e < ne; ++e) out[colour[e]].push_back(e);
+  return out;
+}
+
+ElasticForceKernel::ElasticForceKernel(const FeModel& model) : m_(&model) {
+  colours_ = colour_elements(model);
+  for (const auto& mat : model.materials()) C_.push_back(mat->elastic_tangent());
+  const Mesh& mesh = model.mesh();
+  xy_.resize(2 * mesh.nodes.size());
+  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+    xy_[2 * n] = mesh.nodes[n][0];
+    xy_[2 * n + 1] = mesh.nodes[n][1];
+  }
+}
+
+void ElasticForceKernel::apply(std::span<const double> u, std::span<double> f) const {
+  if (m_->mesh().type == ElementType::Q4 && m_->ngp() == 4) apply_q4(u, f);
+  else apply_generic(u, f);
+}
+
+void ElasticForceKernel::apply_q4(std::span<const double> u, std::span<double> f) const {
+  const int* conn = m_->mesh().connectivity.data();
+  const double* xy = xy_.data();
+  const double* up = u.data();
+  double* fp = f.data();
+  const std::size_t nd = f.size();
+  // 2x2 Gauss points (+-1/sqrt3) and the Q4 reference gradients there.
+  const double g = 1.0 / std::sqrt(3.0);
+  const double gx[4] = {-g, g, -g, g}, gy[4] = {-g, -g, g, g};
+  const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+  double dxi[4][4], deta[4][4];
+  for (int q = 0; q < 4; ++q)
+    for (int a = 0; a < 4; ++a) {
+      dxi[q][a] = 0.25 * sx[a] * (1 + sy[a] * gy[q]);
+      deta[q][a] = 0.25 * sy[a] * (1 + sx[a] * gx[q]);
+    }
+  const bool one_material = C_.size() == 1;
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t d = 0; d < nd; ++d) fp[d] = 0;
+    for (const auto& col : colours_) {
+      const int nce = static_cast<int>(col.size());
+      const int* ce = col.data();
+#pragma omp for schedule(static)
+      for (int i = 0; i < nce; ++i) {
+        const int e = ce[i];
+        const int* c = conn + 4 * static_cast<std::size_t>(e);
+        const Mat3& C = one_material ? C_[0] : C_[m_->material_index(e)];
+        const double c00 = C(0, 0), c01 = C(0, 1), c02 = C(0, 2), c10 = C(1, 0), c11 = C(1, 1),
+                     c12 = C(1, 2), c20 = C(2, 0), c21 = C(2, 1), c22 = C(2, 2);
+        double x[4], y[4], ux[4], uy[4], fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
+        for (int a = 0; a < 4; ++a) {
+          x[a] = xy[2 * c[a]]; y[a] = xy[2 * c[a] + 1];
+          ux[a] = up[2 * c[a]]; uy[a] = up[2 * c[a] + 1];
+        }
+        for (int q = 0; q < 4; ++q) {
+          // J_ij = sum_a x_a,i dN_a/dxi_j; dN/dx = J^-T dN/dxi; weight 1 x det J.
+          double j00 = 0, j01 = 0, j10 = 0, j11 = 0;
+          for (int a = 0; a < 4; ++a) {
+            j00 += x[a] * dxi[q][a]; j01 += x[a] * deta[q][a];
+            j10 += y[a] * dxi[q][a]; j11 += y[a] * deta[q][a];
+          }
+          const double det = j00 * j11 - j01 * j10, inv = 1.0 / det;
+          double bx[4], by[4];
+          double exx = 0, eyy = 0, gxy = 0;
+          for (int a = 0; a < 4; ++a) {
+            bx[a] = (dxi[q][a] * j11 - deta[q][a] * j10) * inv;
+            by[a] = (deta[q][a] * j00 - dxi[q][a] * j01) * inv;
+            exx += bx[a] * ux[a];
+            eyy += by[a] * uy[a];
+            gxy += by[a] * ux[a] + bx[a] * uy[a];
+          }
+          const double sxx = (c00 * exx + c01 * eyy + c02 * gxy) * det;
+          const double syy = (c10 * exx + c11 * eyy + c12 * gxy) * det;
+          const double sxy = (c20 * exx + c21 * eyy + c22 * gxy) * det;
+          for (int a = 0; a < 4; ++a) {
+            fx[a] += bx[a] * sxx + by[a] * sxy;
+            fy[a] += bx[a] * sxy + by[a] * syy;
+          }
+        }
+        for (int a = 0; a < 4; ++a) {
+          fp[2 * c[a]] += fx[a];
+          fp[2 * c[a] + 1] += fy[a];
+        }
+      }  // implicit barrier between colours
+    }
+  }
+}
+
+void ElasticForceKernel::apply_generic(std::span<const double> u, std::span<double> f) const {
+  const FeModel& m = *m_;
+  const int npe = m.npe(), ngp = m.ngp();
+  const int* conn = m.mesh().connectivity.data();
+  const double* up = u.data();
+  double* fp = f.data();
+  const std::size_t nd = f.size();
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t d = 0; d < nd; ++d) fp[d] = 0;
+    for (const auto& col : colours_) {
+      const int nce = static_cast<int>(col.size());
+#pragma omp for schedule(static)
+      for (int i = 0; i < nce; ++i) {
+        const int e = col[i];
+        const int* c = conn + static_cast<std::size_t>(e) * npe;
+        const Mat3& C = C_[m.material_index(e)];
+        double ux[8], uy[8], fx[8] = {0}, fy[8] = {0};
+        for (int a = 0; a < npe; ++a) { ux[a] = up[2 * c[a]]; uy[a] = up[2 * c[a] + 1]; }
+        for (int q = 0; q < ngp; ++q) {
+          const double* d = m.dNdx(e, q);
+          double exx = 0, eyy = 0, gxy = 0;
+          for (int a = 0; a < npe; ++a) {
+            exx += d[2 * a] * ux[a];
+            eyy += d[2 * a + 1] * uy[a];
+            gxy += d[2 * a + 1] * ux[a] + d[2 * a] * uy[a];
+          }
+          const double w = m.wdet(e, q);
+          const double sxx = (C(0, 0) * exx + C(0, 1) * eyy + C(0, 2) * gxy) * w;
+          const double syy = (C(1, 0) * exx + C(1, 1) * eyy + C(1, 2) * gxy) * w;
+          const double sxy = (C(2, 0) * exx + C(2, 1) * eyy + C(2, 2) * gxy) * w;
+          for (int a = 0; a < npe; ++a) {
+            fx[a] += d[2 * a] * sxx + d[2 * a + 1] * sxy;
+            fy[a] += d[2 * a] * sxy + d[2 * a + 1] * syy;
+          }
+        }
+        for (int a = 0; a < npe; ++a) {
+          fp[2 * c[a]] += fx[a];
+          fp[2 * c[a] + 1] += fy[a];
+        }
+      }
+    }
+  }
+}
+
+}  // namespace fdem::fem
