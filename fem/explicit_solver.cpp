@@ -1,5 +1,6 @@
 #include "fem/explicit_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -83,14 +84,17 @@ void ExplicitSolver::forces(double t) {
     fem::internal_force(m, du_, conv_, trial_, fint_, buf_);
     conv_.swap(trial_);  // commit (materials' default commit is a copy)
   }
-  loads_.external_force(t, fext_);
-  for (int d = 0; d < nd; ++d) fext_[d] += extra_[d];
   const double al = opt_.rayleigh_alpha, be = opt_.rayleigh_beta;
   if (be > 0) {
     if (kernel_) kernel_->apply(vh_, kv_);
     else elastic_force(m, vh_, kv_, buf_);
   }
-  for (int d = 0; d < nd; ++d) fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
+#pragma omp parallel for schedule(static)
+  for (int d = 0; d < nd; ++d) {
+    fext_[d] = extra_[d];
+    fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
+  }
+  loads_.add_external_force(t, fext_);  // sparse, serial
 }
 
 void ExplicitSolver::advance() {
@@ -113,6 +117,7 @@ void ExplicitSolver::advance() {
       if (f[d] >= 0) en_.kinetic += 0.5 * mass_[d] * vh_[d] * vh_[d];
   }
   const double h = started_ ? dt_ : 0.5 * dt_;
+#pragma omp parallel for schedule(static)
   for (int d = 0; d < nd; ++d) vh_[d] += h * a_[d];
   const auto& pd = loads_.prescribed_dofs();
   for (std::size_t i = 0; i < pd.size(); ++i) {
@@ -120,6 +125,7 @@ void ExplicitSolver::advance() {
     vh_[d] = loads_.is_velocity(i) ? loads_.velocity(i, t_ + 0.5 * dt_)
                                    : (loads_.displacement(i, t_ + dt_) - u_[d]) / dt_;
   }
+#pragma omp parallel for schedule(static)
   for (int d = 0; d < nd; ++d) {
     du_[d] = dt_ * vh_[d];
     u_[d] += du_[d];
@@ -134,18 +140,32 @@ void ExplicitSolver::accelerate() {
   const int nd = m.n_dofs();
   forces(t_);
   const auto& f = loads_.free_index();
-  double ke = 0, wi = 0, we = 0, wd = 0;
-  for (int d = 0; d < nd; ++d) {
-    wi += du_[d] * 0.5 * (fint_[d] + fint_old_[d]);
-    wd += du_[d] * 0.5 * (fdamp_[d] + fdamp_old_[d]);
-    if (f[d] >= 0) {
-      a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
-      we += du_[d] * 0.5 * (fext_[d] + fext_old_[d]);
-      const double v = vh_[d] + 0.5 * dt_ * a_[d];
-      ke += 0.5 * mass_[d] * v * v;
-    } else {
-      a_[d] = 0;
+  // Energy sums over fixed blocks of dofs, added in block order: the same bits for any
+  // number of threads.
+  constexpr int kBlock = 4096;
+  const int nb = (nd + kBlock - 1) / kBlock;
+  partial_.resize(4 * static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    double ke = 0, wi = 0, we = 0, wd = 0;
+    const int end = std::min(nd, (b + 1) * kBlock);
+    for (int d = b * kBlock; d < end; ++d) {
+      wi += du_[d] * 0.5 * (fint_[d] + fint_old_[d]);
+      wd += du_[d] * 0.5 * (fdamp_[d] + fdamp_old_[d]);
+      if (f[d] >= 0) {
+        a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
+        we += du_[d] * 0.5 * (fext_[d] + fext_old_[d]);
+        const double v = vh_[d] + 0.5 * dt_ * a_[d];
+        ke += 0.5 * mass_[d] * v * v;
+      } else {
+        a_[d] = 0;
+      }
     }
+    partial_[4 * b] = ke; partial_[4 * b + 1] = wi; partial_[4 * b + 2] = we; partial_[4 * b + 3] = wd;
+  }
+  double ke = 0, wi = 0, we = 0, wd = 0;
+  for (int b = 0; b < nb; ++b) {
+    ke += partial_[4 * b]; wi += partial_[4 * b + 1]; we += partial_[4 * b + 2]; wd += partial_[4 * b + 3];
   }
   // Reactions on prescribed dofs: r = F_int + F_damp - F_ext (inertia of those nodes left
   // out together with their kinetic energy).

@@ -85,7 +85,7 @@ class ExplicitSolver {
   bool started_ = false;
   std::vector<double> mass_, inv_mass_;  // per dof
   std::vector<double> u_, vh_, a_, du_, fint_, fint_old_, fext_, fext_old_, fdamp_, fdamp_old_, extra_,
-      kv_, react_old_;
+      kv_, react_old_, partial_;
   mutable std::vector<MaterialState> conv_, trial_;
   mutable ElementBuffer buf_;
   mutable bool states_stale_ = false;

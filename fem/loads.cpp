@@ -83,6 +83,10 @@ AssembledLoads::AssembledLoads(const FeModel& model, const Loads& loads) {
 
 void AssembledLoads::external_force(double t, std::span<double> f) const {
   std::fill(f.begin(), f.end(), 0.0);
+  add_external_force(t, f);
+}
+
+void AssembledLoads::add_external_force(double t, std::span<double> f) const {
   for (const auto& p : parts_) {
     const double s = p.scale.value(t);
     if (s == 0) continue;

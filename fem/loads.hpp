@@ -46,6 +46,8 @@ class AssembledLoads {
   AssembledLoads(const FeModel& model, const Loads& loads);
   // External force at time t (size n_dofs), overwritten.
   void external_force(double t, std::span<double> f) const;
+  // Adds the external force at time t into f (no zeroing).
+  void add_external_force(double t, std::span<double> f) const;
   // Prescribed dofs (sorted, unique; a dof named twice keeps the last condition).
   const std::vector<int>& prescribed_dofs() const { return dofs_; }
   // Prescribed displacement and velocity of prescribed dof i at time t.

@@ -172,3 +172,29 @@ TEST(FeCases, DescribeListsEveryFeSection) {
                         "$.explicit.rayleigh_beta", "$.static.dt_min", "$.output.probes[].set"})
     EXPECT_HAS(d, k);
 }
+
+TEST(FeCaseErrors, FailingRunThrowsRunErrorAndKeepsOutputValid) {
+  // The footing case under load control beyond the Prandtl load: Newton fails, the run
+  // stops with RunError after writing the last converged fields and status "failed".
+  const std::string p = kCases + "fe_footing/case.json";
+  Json j = core::load_json_file(p);
+  j["mesh"]["nx"] = 6; j["mesh"]["ny"] = 5;
+  j["mesh"]["sets"][0]["box"] = {0, 0, 1, 0};
+  auto& b = j["boundary"][4];
+  b = Json{{"type", "pressure"}, {"set", "footing"}, {"function", "ramp"}, {"value", 8e4}, {"t_ramp", 1}};
+  j["static"]["dt_min"] = 1e-3;
+  j["static"]["max_iterations"] = 12;
+  const std::string tmp = ::testing::TempDir() + "/failing_footing.json";
+  std::ofstream(tmp) << j.dump(1);
+  const auto o = options(tmp, "failing_footing");
+  try {
+    cases::run_fem_case(j, o);
+    FAIL() << "no RunError";
+  } catch (const RunError& e) {
+    EXPECT_HAS(std::string(e.what()), "below dt_min");
+  }
+  core::H5File f(o.out_dir + "/run.h5", core::H5File::Mode::Read);
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "failed");
+  EXPECT_GT(f.read_doubles("/series/time").back(), 0.5);
+  EXPECT_TRUE(f.exists("/fields/1/displacement"));
+}
