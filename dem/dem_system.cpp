@@ -103,6 +103,9 @@ void DemSystem::prepare() {
   rmin_ = *std::min_element(particles.r.begin(), particles.r.end());
   wall_state_.assign(walls.size() * n, ContactState{});
   funbal_.assign(n, 0.0);
+  own_fx_.assign(n, 0.0);
+  own_fy_.assign(n, 0.0);
+  own_t_.assign(n, 0.0);
   partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 3), 0.0);
   ledger_ = EnergyLedger{};
   pairs_ = PairList{};
@@ -119,13 +122,15 @@ void DemSystem::rebuild() {
   // 1. Wrap into the periodic domain (positions are left unwrapped between rebuilds).
   if (boundary == Boundary::PeriodicX) {
     const double w = cell.h(0, 0);
-    for (std::size_t i = 0; i < n; ++i) p.x[i] -= w * std::floor(p.x[i] / w);
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.x[i] < 0.0 || p.x[i] >= w) p.x[i] -= w * std::floor(p.x[i] / w);
   } else if (boundary == Boundary::Periodic) {
+    // Only disks outside the cell move (by whole cell vectors): the others keep their bits.
     for (std::size_t i = 0; i < n; ++i) {
-      Vec2 s = cell.hinv * Vec2(p.x[i], p.y[i]);
-      s.x() -= std::floor(s.x());
-      s.y() -= std::floor(s.y());
-      const Vec2 x = cell.h * s;
+      const Vec2 s = cell.hinv * Vec2(p.x[i], p.y[i]);
+      const Vec2 shift(std::floor(s.x()), std::floor(s.y()));
+      if (shift.x() == 0.0 && shift.y() == 0.0) continue;
+      const Vec2 x = Vec2(p.x[i], p.y[i]) - cell.h * shift;
       p.x[i] = x.x();
       p.y[i] = x.y();
     }
@@ -225,7 +230,9 @@ void DemSystem::pair_forces() {
   ContactState* __restrict st = pairs_.state.data();
   double* __restrict ofx = pairs_.fx.data();
   double* __restrict ofy = pairs_.fy.data();
-  double* __restrict oti = pairs_.ti.data();
+  double* __restrict own_fx = own_fx_.data();  // sum over the pairs where i is first
+  double* __restrict own_fy = own_fy_.data();
+  double* __restrict own_t = own_t_.data();
   double* __restrict otj = pairs_.tj.data();
   const Mat2 h = cell.h, L = cell.L;
   const double step = dt;
@@ -240,6 +247,7 @@ void DemSystem::pair_forces() {
     for (int i = b * kBlock; i < i_end; ++i) {
       const double xi = px[i], yi = py[i], ri = pr[i], mi = pm[i];
       const double vxi = pvx[i], vyi = pvy[i], wi = pw[i];
+      double sfx = 0, sfy = 0, st_i = 0;
       for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
         const std::int32_t j = pj[q];
         double dx = px[j] - xi, dy = py[j] - yi;
@@ -262,7 +270,7 @@ void DemSystem::pair_forces() {
             }
             s = ContactState{};
           }
-          ofx[q] = ofy[q] = oti[q] = otj[q] = 0.0;
+          ofx[q] = ofy[q] = otj[q] = 0.0;
           continue;
         }
         const double d = std::sqrt(d2);
@@ -300,8 +308,10 @@ void DemSystem::pair_forces() {
         const double fy = f.fn * ny + f.ft * nx;
         ofx[q] = fx;
         ofy[q] = fy;
-        oti[q] = -ri * f.ft - f.mr;
         otj[q] = -rj * f.ft + f.mr;
+        sfx -= fx;
+        sfy -= fy;
+        st_i += -ri * f.ft - f.mr;
         if constexpr (Energy) {
           acc[0] += f.d_friction;
           acc[1] += f.d_viscous;
@@ -316,6 +326,9 @@ void DemSystem::pair_forces() {
         }
         if (f.broke) acc[8] += 1.0;
       }
+      own_fx[i] = sfx;
+      own_fy[i] = sfy;
+      own_t[i] = st_i;
     }
     for (int k = 0; k < kPairStride; ++k) part[b * kPairStride + k] = acc[k];
   }
@@ -343,12 +356,13 @@ void DemSystem::gather_and_kick(bool kick) {
   const std::size_t n = p.size();
   const int nb = n_blocks(n);
   const std::size_t nw = walls.size();
-  const std::int32_t* __restrict start = pairs_.start.data();
   const std::int32_t* __restrict rstart = pairs_.rstart.data();
   const std::int32_t* __restrict rpair = pairs_.rpair.data();
   const double* __restrict qfx = pairs_.fx.data();
   const double* __restrict qfy = pairs_.fy.data();
-  const double* __restrict qti = pairs_.ti.data();
+  const double* __restrict ofx = own_fx_.data();
+  const double* __restrict ofy = own_fy_.data();
+  const double* __restrict ot = own_t_.data();
   const double* __restrict qtj = pairs_.tj.data();
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
@@ -378,12 +392,7 @@ void DemSystem::gather_and_kick(bool kick) {
     for (std::size_t k = 0; k < stride; ++k) acc[k] = 0.0;
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
     for (int i = b * kBlock; i < i_end; ++i) {
-      double Fx = 0, Fy = 0, T = 0;
-      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
-        Fx -= qfx[q];
-        Fy -= qfy[q];
-        T += qti[q];
-      }
+      double Fx = ofx[i], Fy = ofy[i], T = ot[i];
       for (std::int32_t k = rstart[i]; k < rstart[i + 1]; ++k) {
         const std::int32_t q = rpair[k];
         Fx += qfx[q];
@@ -604,7 +613,7 @@ EnergyLedger DemSystem::energies() const {
   double ek = 0, el = 0;
   for (std::size_t i = 0; i < n; ++i)
     ek += 0.5 * p.m[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
-          0.5 * p.omega[i] * p.omega[i] / p.inv_I[i];
+          0.25 * p.m[i] * p.r[i] * p.r[i] * p.omega[i] * p.omega[i];  // I = m r^2 / 2
   for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
     for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
       const auto j = pairs_.j[q];

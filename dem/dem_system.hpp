@@ -114,6 +114,7 @@ class DemSystem {
   std::vector<double> xref_, yref_;  // positions at the last rebuild
   Mat2 href_ = Mat2::Identity();
   std::vector<double> funbal_;       // |net force| before local damping
+  std::vector<double> own_fx_, own_fy_, own_t_;  // force from the pairs where i is first
   std::vector<double> partial_;      // per-block partial sums
   std::vector<std::int32_t> bin_;
   std::vector<WallGeom> wall_geom_;   // per-step scratch, reused

@@ -104,10 +104,12 @@ void build_pairs(const Particles& p, const BinGrid& g, const std::vector<std::in
                  const std::vector<std::vector<std::int32_t>>& forced, PairList& out) {
   const std::size_t n = p.size();
   const int nbins = g.nx * g.ny;
-  // Particles are ordered by bin: bin b holds [bstart[b], bstart[b+1]).
+  // Cell lists: bin b holds particles cell[bstart[b] .. bstart[b+1]) (in increasing index;
+  // when the store is ordered by bin, cell is the identity).
   std::vector<std::int32_t> bstart(nbins + 1, 0);
   for (auto b : bin) ++bstart[b + 1];
   for (int b = 0; b < nbins; ++b) bstart[b + 1] += bstart[b];
+  const std::vector<std::int32_t> cell_list = order_by_bin(bin, nbins);
 
   out.start.assign(n + 1, 0);
   out.j.clear();
@@ -132,7 +134,8 @@ void build_pairs(const Particles& p, const BinGrid& g, const std::vector<std::in
         if (g.periodic_x) cx = (cx + g.nx) % g.nx;
         else if (cx < 0 || cx >= g.nx) continue;
         const int c = cy * g.nx + cx;
-        for (std::int32_t k = bstart[c]; k < bstart[c + 1]; ++k) {
+        for (std::int32_t slot = bstart[c]; slot < bstart[c + 1]; ++slot) {
+          const std::int32_t k = cell_list[slot];
           if (k <= static_cast<std::int32_t>(i)) continue;
           double dx = p.x[k] - xi, dy = p.y[k] - yi;
           std::int8_t sx = 0, sy = 0;

@@ -32,7 +32,8 @@ void bin_particles(const Particles& p, const BinGrid& g, std::vector<std::int32_
 std::vector<std::int32_t> order_by_bin(const std::vector<std::int32_t>& bin, int n_bins);
 
 // Pairs closer than r_i + r_j + skin, plus the `forced` pairs (bonded, kept at any
-// distance), for particles already ordered by bin. History is not touched.
+// distance). Any particle order works; ordered by bin it is cache-friendly. History is
+// not touched.
 void build_pairs(const Particles& p, const BinGrid& g, const std::vector<std::int32_t>& bin,
                  Boundary boundary, const PeriodicCell& cell, double skin,
                  const std::vector<std::vector<std::int32_t>>& forced, PairList& out);

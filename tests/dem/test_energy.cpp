@@ -188,12 +188,7 @@ TEST(Energy, FrictionalSettlingBalanceErrorShrinksAtLeastLinearlyWithTimeStep) {
 // the ratio between two step sizes says nothing. Each part is tested above.
 
 TEST(Energy, KineticEnergyIsFiniteForRotationBlockedDisks) {
-  // BUG: dem/dem_system.cpp, DemSystem::energies(): the rotational kinetic energy is
-  // computed as 0.5 * omega^2 / inv_I, which is 0 / 0 = NaN for a disk whose rotation is
-  // blocked with inv_I = 0 (the documented way to block rotation), so kinetic, and every
-  // balance_error(), is NaN as soon as one such disk exists. Expected: 0.5 omega^2 I with
-  // I = m r^2 / 2 (or skip disks with inv_I = 0, whose omega stays constant).
-  GTEST_SKIP() << "BUG: energies() divides by inv_I = 0 (NaN kinetic energy), see comment";
+  // A disk whose rotation is blocked (inv_I = 0) still has I = m r^2 / 2 in the energy.
   DemSystem s;
   s.particles.add(0, Vec2(0, 0), 0.01, 1.0, Vec2(0.5, 0));
   s.particles.inv_I[0] = 0.0;

@@ -145,16 +145,9 @@ TEST(History, TangentialSpringsSurviveForcedRebuildsInShearedPeriodicPacking) {
 }
 
 TEST(History, ForcedRebuildsWithoutReorderingAreBitIdentical) {
-  // BUG: with DemSystem::reorder = false the neighbour search misses contacts.
-  // dem/dem_system.cpp, rebuild(): when `reorder` is false the particles are not sorted by
-  // bin, but build_pairs() (dem/neighbor_search.cpp) assumes they are: it scans bin c as
-  // the index range [bstart[c], bstart[c+1]) of a bin-sorted store ("for particles already
-  // ordered by bin"). With an unsorted store these ranges hold other particles, so real
-  // neighbours are never tested. Reproduced by ReorderFalseFindsEveryContact below:
-  // 4 driven disks in two touching vertical pairs -> 0 contacts found instead of 2 (with
-  // reorder = true: 2). Until fixed, the bit-identity check (forced rebuilds without
-  // reordering keep the summation order) cannot be run on a real packing.
-  GTEST_SKIP() << "BUG: reorder = false breaks the neighbour search (see comment)";
+  // Without reordering the summation order is the same whether the list is rebuilt or not,
+  // so forced rebuilds every step must change nothing: the history carried across each
+  // rebuild is exactly the history the contact had.
   DemSystem lazy = sheared_packing(), forced = sheared_packing();
   lazy.reorder = forced.reorder = false;
   for (int k = 0; k < 300; ++k) {
@@ -166,8 +159,6 @@ TEST(History, ForcedRebuildsWithoutReorderingAreBitIdentical) {
 }
 
 TEST(History, ReorderFalseFindsEveryContact) {
-  GTEST_SKIP() << "BUG: reorder = false breaks the neighbour search (dem_system.cpp rebuild() "
-                  "calls build_pairs() on particles not sorted by bin)";
   for (bool reorder : {true, false}) {
     SCOPED_TRACE(reorder ? "reorder" : "no reorder");
     DemSystem s;
