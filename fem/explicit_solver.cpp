@@ -29,10 +29,15 @@ ExplicitSolver::ExplicitSolver(const FeModel& model, const Loads& loads, Explici
   const auto m = lumped_mass(model);
   mass_.resize(nd);
   inv_mass_.resize(nd);
+  mass_free_.resize(nd);
+  const auto& fidx = loads_.free_index();
   for (int n = 0; n < model.n_nodes(); ++n)
     for (int k = 0; k < 2; ++k) {
-      mass_[2 * n + k] = m[n];
-      inv_mass_[2 * n + k] = 1.0 / m[n];
+      const int d = 2 * n + k;
+      mass_[d] = m[n];
+      // Prescribed dofs: zero inverse mass (no acceleration) and no kinetic energy here.
+      inv_mass_[d] = fidx[d] >= 0 ? 1.0 / m[n] : 0.0;
+      mass_free_[d] = fidx[d] >= 0 ? m[n] : 0.0;
     }
   u_.assign(nd, 0.0);
   vh_ = a_ = du_ = fint_ = fint_old_ = fext_ = fext_old_ = fdamp_ = fdamp_old_ = extra_ = kv_ = u_;
@@ -48,9 +53,7 @@ void ExplicitSolver::set_velocity(std::span<const double> v) {
 std::vector<double> ExplicitSolver::velocity() const {
   std::vector<double> v(vh_);
   if (!started_) return v;
-  const auto& f = loads_.free_index();
-  for (std::size_t d = 0; d < v.size(); ++d)
-    if (f[d] >= 0) v[d] += 0.5 * dt_ * a_[d];
+  for (std::size_t d = 0; d < v.size(); ++d) v[d] += 0.5 * dt_ * a_[d];  // a = 0 if prescribed
   return v;
 }
 
@@ -89,10 +92,11 @@ void ExplicitSolver::forces(double t) {
     if (kernel_) kernel_->apply(vh_, kv_);
     else elastic_force(m, vh_, kv_, buf_);
   }
+  damped_ = al > 0 || be > 0;
 #pragma omp parallel for schedule(static)
   for (int d = 0; d < nd; ++d) {
     fext_[d] = extra_[d];
-    fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
+    if (damped_) fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
   }
   loads_.add_external_force(t, fext_);  // sparse, serial
 }
@@ -109,16 +113,12 @@ void ExplicitSolver::advance() {
     // a_0 from the initial state (zero strain unless initial states were set).
     for (int d = 0; d < nd; ++d) du_[d] = 0;
     forces(0.0);
-    const auto& f = loads_.free_index();
-    for (int d = 0; d < nd; ++d)
-      a_[d] = f[d] >= 0 ? (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d] : 0.0;
+    for (int d = 0; d < nd; ++d) a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
     en_.kinetic = 0;
-    for (int d = 0; d < nd; ++d)
-      if (f[d] >= 0) en_.kinetic += 0.5 * mass_[d] * vh_[d] * vh_[d];
+    for (int d = 0; d < nd; ++d) en_.kinetic += 0.5 * mass_free_[d] * vh_[d] * vh_[d];
   }
   const double h = started_ ? dt_ : 0.5 * dt_;
-#pragma omp parallel for schedule(static)
-  for (int d = 0; d < nd; ++d) vh_[d] += h * a_[d];
+  // Prescribed dofs have a = 0; their velocity is set below (before u moves).
   const auto& pd = loads_.prescribed_dofs();
   for (std::size_t i = 0; i < pd.size(); ++i) {
     const int d = pd[i];
@@ -127,6 +127,7 @@ void ExplicitSolver::advance() {
   }
 #pragma omp parallel for schedule(static)
   for (int d = 0; d < nd; ++d) {
+    vh_[d] += h * a_[d];
     du_[d] = dt_ * vh_[d];
     u_[d] += du_[d];
   }
@@ -139,7 +140,6 @@ void ExplicitSolver::accelerate() {
   const FeModel& m = *model_;
   const int nd = m.n_dofs();
   forces(t_);
-  const auto& f = loads_.free_index();
   // Energy sums over fixed blocks of dofs, added in block order: the same bits for any
   // number of threads.
   constexpr int kBlock = 4096;
@@ -149,17 +149,19 @@ void ExplicitSolver::accelerate() {
   for (int b = 0; b < nb; ++b) {
     double ke = 0, wi = 0, we = 0, wd = 0;
     const int end = std::min(nd, (b + 1) * kBlock);
+    if (damped_) {
+      for (int d = b * kBlock; d < end; ++d) {
+        wd += du_[d] * 0.5 * (fdamp_[d] + fdamp_old_[d]);
+        a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
+      }
+    } else {
+      for (int d = b * kBlock; d < end; ++d) a_[d] = (fext_[d] - fint_[d]) * inv_mass_[d];
+    }
     for (int d = b * kBlock; d < end; ++d) {
       wi += du_[d] * 0.5 * (fint_[d] + fint_old_[d]);
-      wd += du_[d] * 0.5 * (fdamp_[d] + fdamp_old_[d]);
-      if (f[d] >= 0) {
-        a_[d] = (fext_[d] - fint_[d] - fdamp_[d]) * inv_mass_[d];
-        we += du_[d] * 0.5 * (fext_[d] + fext_old_[d]);
-        const double v = vh_[d] + 0.5 * dt_ * a_[d];
-        ke += 0.5 * mass_[d] * v * v;
-      } else {
-        a_[d] = 0;
-      }
+      we += du_[d] * 0.5 * (fext_[d] + fext_old_[d]);  // all dofs; reactions added below
+      const double v = vh_[d] + 0.5 * dt_ * a_[d];
+      ke += 0.5 * mass_free_[d] * v * v;
     }
     partial_[4 * b] = ke; partial_[4 * b + 1] = wi; partial_[4 * b + 2] = we; partial_[4 * b + 3] = wd;
   }
@@ -173,7 +175,7 @@ void ExplicitSolver::accelerate() {
   for (std::size_t i = 0; i < pd.size(); ++i) {
     const int d = pd[i];
     const double r = fint_[d] + fdamp_[d] - fext_[d];
-    we += du_[d] * (0.5 * (r + react_old_[i]) + 0.5 * (fext_[d] + fext_old_[d]));
+    we += du_[d] * 0.5 * (r + react_old_[i]);
     react_old_[i] = r;
   }
   en_.kinetic = ke;

@@ -83,7 +83,8 @@ class ExplicitSolver {
   double dt_ = 0, dt_crit_ = 0, t_ = 0;
   long long steps_ = 0;
   bool started_ = false;
-  std::vector<double> mass_, inv_mass_;  // per dof
+  std::vector<double> mass_, inv_mass_, mass_free_;  // per dof
+  bool damped_ = false;
   std::vector<double> u_, vh_, a_, du_, fint_, fint_old_, fext_, fext_old_, fdamp_, fdamp_old_, extra_,
       kv_, react_old_, partial_;
   mutable std::vector<MaterialState> conv_, trial_;
