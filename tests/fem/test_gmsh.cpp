@@ -90,6 +90,14 @@ TEST(Gmsh, ReadsQ8FileAndSolvesUniaxialTension) {
   uniaxial(m);
 }
 
+TEST(Gmsh, ReadsSixNodeTriangleFileAndSolvesUniaxialTension) {
+  const Mesh m = read_gmsh(kData + "square_t6.msh");
+  EXPECT_EQ(m.type, ElementType::T6);
+  EXPECT_EQ(m.n_nodes(), 15);
+  EXPECT_EQ(m.n_elements(), 4);
+  uniaxial(m);
+}
+
 TEST(Gmsh, RejectsOtherFormatVersions) {
   std::string t = read(kData + "square_q4.msh");
   replace(t, "4.1 0 8", "2.2 0 8");
