@@ -92,7 +92,7 @@ ParticlesSection read_particles(Section s, const std::string& case_dir) {
 dem::ContactParams read_contact(Section s) {
   dem::ContactParams p;
   p.kn = s.real("kn", std::nullopt, Range::positive(), "N/m", "normal stiffness (per unit thickness)");
-  p.kt = s.real("kt", 0.5 * p.kn, Range::non_negative(), "N/m", "tangential stiffness (default kn/2)");
+  p.kt = s.real("kt", 0.5 * p.kn, Range::non_negative(), "N/m", "tangential stiffness", "kn / 2");
   p.mu = s.real("mu", 0.5, Range::non_negative(), "", "Coulomb friction coefficient");
   const auto d = s.choice("damping", {"none", "restitution", "mass_proportional"}, "none",
                           "viscous contact damping model");
@@ -273,11 +273,11 @@ DemCase read_case(Section root, const std::string& case_dir) {
   {
     auto t = root.child("time", false, "time stepping");
     if (t.has("dt") || t.describing())
-      c.dt = t.real("dt", 1e-6, Range::positive(), "s", "time step (refused above 0.3 sqrt(m_min/k_max))");
+      c.dt = t.real("dt", 1e-6, Range::positive(), "s", "time step (refused above 0.3 sqrt(m_min/k_max))", "dt_factor sqrt(m_min/k_max)");
     c.dt_factor = t.real("dt_factor", 0.2, Range{0.0, 0.3, true, false}, "",
                          "without dt: dt = dt_factor sqrt(m_min / k_max)");
     if (t.has("skin") || t.describing())
-      c.skin = t.real("skin", 1e-4, Range::positive(), "m", "Verlet skin (default: 0.2 mean radius)");
+      c.skin = t.real("skin", 1e-4, Range::positive(), "m", "Verlet skin", "0.2 mean radius");
     t.finish();
   }
   {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "cases/describe.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
@@ -23,7 +24,7 @@ const char* kHelp =
     "      (DEM), \"mesh\" (FE). Output: DIR/run.h5 (+ run.xmf for ParaView).\n"
     "  fdem bench dem [--particles 10000|100000] [--threads N]   DEM bed benchmark\n"
     "  fdem bench fem [--threads N]                             FE benchmark\n"
-    "  fdem describe [dem|fem]   Prints every case-file parameter (markdown)\n"
+    "  fdem describe [dem|fem|all]   Prints every case-file parameter (markdown)\n"
     "  fdem --help | fdem run --help | fdem bench --help\n";
 
 const char* kRunHelp =
@@ -85,14 +86,7 @@ int run(int argc, char** argv) {
 }
 
 int describe(int argc, char** argv) {
-  const std::string what = argc > 0 ? argv[0] : "all";
-  std::string out;
-  if (what == "dem" || what == "all") out += "## DEM case files\n\n" + fdem::cases::describe_dem_case();
-#ifdef FDEM_WITH_FEM
-  if (what == "fem" || what == "all") out += "\n## FE case files\n\n" + fdem::cases::describe_fem_case();
-#endif
-  if (out.empty()) throw fdem::InputError("fdem describe: unknown kind " + what + " (dem, fem)");
-  std::fputs(out.c_str(), stdout);
+  std::fputs(fdem::cases::describe_cases(argc > 0 ? argv[0] : "all").c_str(), stdout);
   return 0;
 }
 

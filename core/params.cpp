@@ -77,9 +77,10 @@ void Section::record(std::string_view key, std::string type, std::string unit,
 }
 
 double Section::real(std::string_view key, std::optional<double> fallback, Range range,
-                     std::string_view unit, std::string_view help) {
+                     std::string_view unit, std::string_view help, std::string_view fallback_text) {
   if (docs_) {
-    record(key, "number", std::string(unit), fallback ? num(*fallback) : "required",
+    record(key, "number", std::string(unit),
+           !fallback_text.empty() ? std::string(fallback_text) : fallback ? num(*fallback) : "required",
            range.text(), help);
     if (fallback) return *fallback;
     if (range.contains(1.0)) return 1.0;
@@ -294,9 +295,14 @@ Json load_json_file(const std::string& path) {
 
 std::string docs_markdown(const std::vector<ParamDoc>& docs) {
   std::string out = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  auto cell = [](std::string s) {  // a '|' inside a cell would split the table
+    std::string o;
+    for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+    return o;
+  };
   for (const auto& d : docs)
-    out += "| `" + d.path + "` | " + d.type + " | " + d.unit + " | " + d.fallback + " | " +
-           d.range + " | " + d.help + " |\n";
+    out += "| `" + d.path + "` | " + cell(d.type) + " | " + cell(d.unit) + " | " + cell(d.fallback) +
+           " | " + cell(d.range) + " | " + cell(d.help) + " |\n";
   return out;
 }
 

@@ -63,8 +63,9 @@ class Section {
   const std::string& path() const { return path_; }
   std::string key_path(std::string_view key) const;
 
+  // `fallback_text` documents a default that depends on other keys (e.g. "kn / 2").
   double real(std::string_view key, std::optional<double> fallback, Range range,
-              std::string_view unit, std::string_view help);
+              std::string_view unit, std::string_view help, std::string_view fallback_text = {});
   long long integer(std::string_view key, std::optional<long long> fallback, Range range,
                     std::string_view help);
   bool boolean(std::string_view key, std::optional<bool> fallback, std::string_view help);

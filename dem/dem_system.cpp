@@ -235,7 +235,7 @@ void DemSystem::pair_forces() {
   double* __restrict own_t = own_t_.data();
   double* __restrict otj = pairs_.tj.data();
   const Mat2 h = cell.h, L = cell.L;
-  const double step = dt;
+  const double step = force_dt_;
   const ContactLaw& lw = law;
   const bool has_rolling = law.p.kr > 0;
   double* part = partial_.data();
@@ -384,7 +384,7 @@ void DemSystem::gather_and_kick(bool kick) {
   const WallGeom* wg = wall_geom_.data();
   ContactState* ws = wall_state_.data();
   const ContactLaw& wlaw = wall_law;
-  const double step = dt;
+  const double step = force_dt_;
 
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
@@ -501,6 +501,8 @@ void DemSystem::gather_and_kick(bool kick) {
 }
 
 void DemSystem::compute_forces(bool kick) {
+  // The evaluation in prepare() is at t = 0: no time has passed, springs must not advance.
+  force_dt_ = kick ? dt : 0.0;
   const bool e = track_energy;
   switch (boundary) {
     case Boundary::Open:

@@ -123,6 +123,7 @@ class DemSystem {
   std::int64_t steps_ = 0, rebuilds_ = 0, broken_bonds_ = 0;
   double initial_energy_ = 0;
   double rmin_ = 0;
+  double force_dt_ = 0;  // time step of the current force evaluation (0 at prepare)
   Mat2 stress_ = Mat2::Zero();
   bool need_stress_ = false;
   bool rebuild_requested_ = false;
