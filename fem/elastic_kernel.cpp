@@ -47,12 +47,14 @@ void ElasticForceKernel::apply(std::span<const double> u, std::span<double> f) c
 }
 
 void ElasticForceKernel::apply_q4(std::span<const double> u, std::span<double> f) const {
+  // Elements of one colour share no node, so they are processed in SIMD batches of kW
+  // (lane = element): gather, compute the 2x2 Gauss points lane-parallel, scatter.
+  constexpr int kW = 8;
   const int* conn = m_->mesh().connectivity.data();
   const double* xy = xy_.data();
   const double* up = u.data();
   double* fp = f.data();
   const std::size_t nd = f.size();
-  // 2x2 Gauss points (+-1/sqrt3) and the Q4 reference gradients there.
   const double g = 1.0 / std::sqrt(3.0);
   const double gx[4] = {-g, g, -g, g}, gy[4] = {-g, -g, g, g};
   const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
@@ -62,55 +64,66 @@ void ElasticForceKernel::apply_q4(std::span<const double> u, std::span<double> f
       dxi[q][a] = 0.25 * sx[a] * (1 + sy[a] * gy[q]);
       deta[q][a] = 0.25 * sy[a] * (1 + sx[a] * gx[q]);
     }
-  const bool one_material = C_.size() == 1;
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (std::size_t d = 0; d < nd; ++d) fp[d] = 0;
     for (const auto& col : colours_) {
       const int nce = static_cast<int>(col.size());
+      const int nbatch = (nce + kW - 1) / kW;
       const int* ce = col.data();
 #pragma omp for schedule(static)
-      for (int i = 0; i < nce; ++i) {
-        const int e = ce[i];
-        const int* c = conn + 4 * static_cast<std::size_t>(e);
-        const Mat3& C = one_material ? C_[0] : C_[m_->material_index(e)];
-        const double c00 = C(0, 0), c01 = C(0, 1), c02 = C(0, 2), c10 = C(1, 0), c11 = C(1, 1),
-                     c12 = C(1, 2), c20 = C(2, 0), c21 = C(2, 1), c22 = C(2, 2);
-        double x[4], y[4], ux[4], uy[4], fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
-        for (int a = 0; a < 4; ++a) {
-          x[a] = xy[2 * c[a]]; y[a] = xy[2 * c[a] + 1];
-          ux[a] = up[2 * c[a]]; uy[a] = up[2 * c[a] + 1];
+      for (int bt = 0; bt < nbatch; ++bt) {
+        const int i0 = bt * kW;
+        const int nl = std::min(kW, nce - i0);
+        int node[4][kW];
+        alignas(64) double x[4][kW], y[4][kW], ux[4][kW], uy[4][kW];
+        alignas(64) double fx[4][kW], fy[4][kW];
+        alignas(64) double C[9][kW];
+        for (int l = 0; l < kW; ++l) {
+          const int e = ce[i0 + std::min(l, nl - 1)];  // pad with the last element
+          const int* c = conn + 4 * static_cast<std::size_t>(e);
+          const Mat3& Ce = C_[m_->material_index(e)];
+          for (int r = 0; r < 9; ++r) C[r][l] = Ce(r / 3, r % 3);
+          for (int a = 0; a < 4; ++a) {
+            node[a][l] = c[a];
+            x[a][l] = xy[2 * c[a]]; y[a][l] = xy[2 * c[a] + 1];
+            ux[a][l] = up[2 * c[a]]; uy[a][l] = up[2 * c[a] + 1];
+            fx[a][l] = 0; fy[a][l] = 0;
+          }
         }
         for (int q = 0; q < 4; ++q) {
-          // J_ij = sum_a x_a,i dN_a/dxi_j; dN/dx = J^-T dN/dxi; weight 1 x det J.
-          double j00 = 0, j01 = 0, j10 = 0, j11 = 0;
-          for (int a = 0; a < 4; ++a) {
-            j00 += x[a] * dxi[q][a]; j01 += x[a] * deta[q][a];
-            j10 += y[a] * dxi[q][a]; j11 += y[a] * deta[q][a];
-          }
-          const double det = j00 * j11 - j01 * j10, inv = 1.0 / det;
-          double bx[4], by[4];
-          double exx = 0, eyy = 0, gxy = 0;
-          for (int a = 0; a < 4; ++a) {
-            bx[a] = (dxi[q][a] * j11 - deta[q][a] * j10) * inv;
-            by[a] = (deta[q][a] * j00 - dxi[q][a] * j01) * inv;
-            exx += bx[a] * ux[a];
-            eyy += by[a] * uy[a];
-            gxy += by[a] * ux[a] + bx[a] * uy[a];
-          }
-          const double sxx = (c00 * exx + c01 * eyy + c02 * gxy) * det;
-          const double syy = (c10 * exx + c11 * eyy + c12 * gxy) * det;
-          const double sxy = (c20 * exx + c21 * eyy + c22 * gxy) * det;
-          for (int a = 0; a < 4; ++a) {
-            fx[a] += bx[a] * sxx + by[a] * sxy;
-            fy[a] += bx[a] * sxy + by[a] * syy;
+#pragma omp simd
+          for (int l = 0; l < kW; ++l) {
+            // J_ij = sum_a x_a,i dN_a/dxi_j; dN/dx = J^-T dN/dxi; weight 1 x det J.
+            double j00 = 0, j01 = 0, j10 = 0, j11 = 0;
+            for (int a = 0; a < 4; ++a) {
+              j00 += x[a][l] * dxi[q][a]; j01 += x[a][l] * deta[q][a];
+              j10 += y[a][l] * dxi[q][a]; j11 += y[a][l] * deta[q][a];
+            }
+            const double det = j00 * j11 - j01 * j10, inv = 1.0 / det;
+            double bx[4], by[4], exx = 0, eyy = 0, gxy = 0;
+            for (int a = 0; a < 4; ++a) {
+              bx[a] = (dxi[q][a] * j11 - deta[q][a] * j10) * inv;
+              by[a] = (deta[q][a] * j00 - dxi[q][a] * j01) * inv;
+              exx += bx[a] * ux[a][l];
+              eyy += by[a] * uy[a][l];
+              gxy += by[a] * ux[a][l] + bx[a] * uy[a][l];
+            }
+            const double sxx = (C[0][l] * exx + C[1][l] * eyy + C[2][l] * gxy) * det;
+            const double syy = (C[3][l] * exx + C[4][l] * eyy + C[5][l] * gxy) * det;
+            const double sxy = (C[6][l] * exx + C[7][l] * eyy + C[8][l] * gxy) * det;
+            for (int a = 0; a < 4; ++a) {
+              fx[a][l] += bx[a] * sxx + by[a] * sxy;
+              fy[a][l] += bx[a] * sxy + by[a] * syy;
+            }
           }
         }
-        for (int a = 0; a < 4; ++a) {
-          fp[2 * c[a]] += fx[a];
-          fp[2 * c[a] + 1] += fy[a];
-        }
+        for (int l = 0; l < nl; ++l)
+          for (int a = 0; a < 4; ++a) {
+            fp[2 * node[a][l]] += fx[a][l];
+            fp[2 * node[a][l] + 1] += fy[a][l];
+          }
       }  // implicit barrier between colours
     }
   }
