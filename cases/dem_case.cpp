@@ -135,7 +135,7 @@ struct WallStage {
 struct CellStage {
   Mat2 L = Mat2::Zero();
   std::array<std::optional<double>, 2> stress;  // xx, yy targets
-  double gain = 0, max_rate = 0;
+  double gain = 0, max_rate = 0, integral_time = 0;
 };
 
 struct UntilSection {
@@ -201,6 +201,8 @@ StageSection read_stage(Section s) {
       cs.stress[1] = c.real("stress_yy", -1.0, Range::any(), "Pa", "servo target sigma_yy (tension positive), replaces Lyy");
     cs.gain = c.real("servo_gain", 1.0, Range::positive(), "1/s", "strain rate per unit relative stress error");
     cs.max_rate = c.real("max_strain_rate", 1.0, Range::positive(), "1/s", "cap of the servo strain rate");
+    cs.integral_time = c.real("servo_integral_time", 0.0, Range::non_negative(), "s",
+                              "integral time of the PI servo (0: proportional only)");
     c.finish();
     st.cell = cs;
   }
@@ -471,6 +473,8 @@ void apply_stage(dem::DemSystem& s, const StageSection& st, const DemCase& c) {
     ctl.stress_scale = scale > 0 ? scale : 1.0;
     ctl.servo_gain = st.cell->gain;
     ctl.max_strain_rate = st.cell->max_rate;
+    ctl.integral_time = st.cell->integral_time;
+    ctl.integral.setZero();
   } else if (s.boundary == dem::Boundary::Periodic) {
     s.cell.control = dem::CellControl{};  // a stage without cell control holds the cell fixed
   }

@@ -524,7 +524,7 @@ void DemSystem::step() {
   const std::size_t n = p.size();
   const int nb = n_blocks(n);
   const double hdt = 0.5 * dt;
-  if (boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_);
+  if (boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_, dt);
   for (auto& w : walls) w.update_servo();
   const Mat2 L = cell.L;
   const bool affine = boundary == Boundary::Periodic && L.squaredNorm() > 0;

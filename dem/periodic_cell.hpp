@@ -25,6 +25,8 @@ struct CellControl {
   double servo_gain = 0.0;                // strain rate per unit relative stress error (1/s)
   double max_strain_rate = 0.0;           // cap of the servo strain rate (1/s)
   double stress_scale = 1.0;              // stress that normalises the error (Pa)
+  double integral_time = 0.0;             // PI servo: integral time T_i (s); 0 = proportional only
+  Vec2 integral = Vec2::Zero();           // PI servo state: integral of the relative error (s)
 };
 
 struct PeriodicCell {
@@ -49,14 +51,21 @@ struct PeriodicCell {
     s.y() -= std::round(s.y());
     return h * s;
   }
-  // Sets L from the imposed part and the servo law L_kk = g (sigma*_kk - sigma_kk)/scale
-  // (a too-compressive stress expands the cell), capped at max_strain_rate.
-  void update_velocity_gradient(const Mat2& stress) {
+  // Sets L from the imposed part and the servo law on the relative error
+  // e = (sigma*_kk - sigma_kk)/scale (a too-compressive stress expands the cell):
+  //   L_kk = g (e + (1/T_i) int e dt),  capped at max_strain_rate,
+  // the integral term (if T_i > 0) removing the steady offset a proportional servo keeps
+  // while the sample dilates or contracts; it is frozen while the rate is capped.
+  void update_velocity_gradient(const Mat2& stress, double dt) {
     L = control.imposed_L;
     for (int k = 0; k < 2; ++k) {
       if (!control.stress_controlled[k]) continue;
-      double rate = control.servo_gain * (control.target_stress[k] - stress(k, k)) /
-                    control.stress_scale;
+      const double e = (control.target_stress[k] - stress(k, k)) / control.stress_scale;
+      double integral = control.integral[k];
+      if (control.integral_time > 0) integral += e * dt;
+      double rate = control.servo_gain *
+                    (e + (control.integral_time > 0 ? integral / control.integral_time : 0.0));
+      if (std::abs(rate) <= control.max_strain_rate) control.integral[k] = integral;
       rate = std::clamp(rate, -control.max_strain_rate, control.max_strain_rate);
       L(k, k) = rate;
     }

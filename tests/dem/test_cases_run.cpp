@@ -1,0 +1,60 @@
+// The shipped DEM cases run as tests (DESIGN.md §9: every example is also a test):
+// dem_biaxial must show what a dense granular sample shows in a biaxial test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cases/run_options.hpp"
+#include "core/h5_file.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(DemCases, BiaxialDenseSamplePeaksSoftensContractsThenDilates) {
+  fdem::cases::RunOptions o;
+  o.case_path = std::string(FDEM_SOURCE_DIR) + "/cases/dem_biaxial/case.json";
+  o.out_dir = (fs::path(::testing::TempDir()) / "dem_biaxial").string();
+  o.progress = false;
+  o.threads = 2;
+  fs::remove_all(o.out_dir);
+  ASSERT_EQ(fdem::cases::run_dem_case(fdem::core::load_json_file(o.case_path), o), 0);
+  fdem::core::H5File f(o.out_dir + "/run.h5", fdem::core::H5File::Mode::Read);
+  const auto stage = f.read_doubles("/series/stage");
+  const auto qp = f.read_doubles("/series/q_over_p");
+  const auto sxx = f.read_doubles("/series/stress_xx");
+  const auto syy = f.read_doubles("/series/stress_yy");
+  const auto ev = f.read_doubles("/series/volumetric_strain");
+  const auto eyy = f.read_doubles("/series/strain_yy");
+  std::size_t i0 = 0;
+  while (i0 < stage.size() && stage[i0] < 2) ++i0;
+  ASSERT_LT(i0 + 50, stage.size());
+  // Compaction reached the isotropic state sigma0 = 100 kPa (servo tolerance 0.5 %).
+  EXPECT_NEAR(sxx[i0 - 1], -1e5, 1e3);
+  EXPECT_NEAR(syy[i0 - 1], -1e5, 1e3);
+  double peak = 0, ev_min = 0, lateral_err = 0, lateral_mean = 0;
+  std::size_t ipeak = i0;
+  for (std::size_t i = i0; i < stage.size(); ++i) {
+    if (qp[i] > peak) peak = qp[i], ipeak = i;
+    ev_min = std::min(ev_min, ev[i] - ev[i0 - 1]);
+    lateral_err = std::max(lateral_err, std::abs(sxx[i] + 1e5) / 1e5);
+    lateral_mean += std::abs(sxx[i] + 1e5) / 1e5 / static_cast<double>(stage.size() - i0);
+  }
+  const std::size_t n = stage.size();
+  double residual = 0;
+  for (std::size_t i = n - 20; i < n; ++i) residual += qp[i] / 20;
+  const double axial_at_peak = -(eyy[ipeak] - eyy[i0 - 1]);
+  // Constant lateral stress: the PI servo holds sigma_xx within 1 % on average; slip
+  // events of a 400-disk sample make short excursions, below 10 %.
+  EXPECT_LT(lateral_mean, 0.01);
+  EXPECT_LT(lateral_err, 0.10);
+  // Dense sample with mu = 0.5: peak stress ratio q/p = 2 sin(phi_peak) between
+  // 0.6 and 1.2 (phi 17-37 degrees), reached within the first 5 % of axial strain...
+  EXPECT_GT(peak, 0.6);
+  EXPECT_LT(peak, 1.2);
+  EXPECT_LT(axial_at_peak, 0.05);
+  // ... then softening to a residual level clearly below the peak,
+  EXPECT_LT(residual, 0.9 * peak);
+  // contraction at first, then dilation beyond the initial volume.
+  EXPECT_LT(ev_min, -1e-4);
+  EXPECT_GT(ev[n - 1] - ev[i0 - 1], 0.01);
+}
