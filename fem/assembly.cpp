@@ -4,6 +4,11 @@
 
 namespace fdem::fem {
 
+// Below these sizes the loops run serially: a parallel region costs more than it saves
+// (and much more on an oversubscribed machine). Results do not depend on it.
+constexpr int kParallelNodes = 2048;
+constexpr int kParallelElements = 256;
+
 Mat2 displacement_gradient(const FeModel& m, std::span<const double> u, int e, int g) {
   const auto c = m.mesh().element(e);
   const double* d = m.dNdx(e, g);
@@ -20,7 +25,7 @@ void gather(const FeModel& m, std::span<const double> elem, std::span<double> f)
   const auto off = m.node_offsets();
   const auto ent = m.node_entries();
   const int nn = m.n_nodes();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn > kParallelNodes)
   for (int n = 0; n < nn; ++n) {
     double fx = 0, fy = 0;
     for (int k = off[n]; k < off[n + 1]; ++k) {
@@ -39,7 +44,7 @@ int internal_force(const FeModel& m, std::span<const double> du,
   const int ne = m.n_elements(), npe = m.npe(), ngp = m.ngp();
   const bool want = !tangents.empty();
   int failed = 0;
-#pragma omp parallel for schedule(static) reduction(+ : failed)
+#pragma omp parallel for schedule(static) reduction(+ : failed) if (ne > kParallelElements)
   for (int e = 0; e < ne; ++e) {
     double* fe = &buf.data[static_cast<std::size_t>(e) * npe * 2];
     for (int i = 0; i < 2 * npe; ++i) fe[i] = 0;
@@ -68,7 +73,7 @@ void elastic_force(const FeModel& m, std::span<const double> v, std::span<double
                    ElementBuffer& buf, std::span<const Mat3> tangents) {
   buf.resize_for(m);
   const int ne = m.n_elements(), npe = m.npe(), ngp = m.ngp();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne > kParallelElements)
   for (int e = 0; e < ne; ++e) {
     double* fe = &buf.data[static_cast<std::size_t>(e) * npe * 2];
     for (int i = 0; i < 2 * npe; ++i) fe[i] = 0;
@@ -161,7 +166,7 @@ const Eigen::SparseMatrix<double>& TangentAssembler::assemble(std::span<const Ma
   const FeModel& m = *m_;
   const int ne = m.n_elements(), ngp = m.ngp();
   const std::size_t sz = static_cast<std::size_t>(ndof_e_) * ndof_e_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne > kParallelElements)
   for (int e = 0; e < ne; ++e)
     element_stiffness(m, e, &tangents[static_cast<std::size_t>(e) * ngp], &ke_[e * sz]);
   double* v = K_.valuePtr();

@@ -64,7 +64,7 @@ void ElasticForceKernel::apply_q4(std::span<const double> u, std::span<double> f
       dxi[q][a] = 0.25 * sx[a] * (1 + sy[a] * gy[q]);
       deta[q][a] = 0.25 * sy[a] * (1 + sx[a] * gx[q]);
     }
-#pragma omp parallel
+#pragma omp parallel if (m_->n_elements() > 1024)
   {
 #pragma omp for schedule(static)
     for (std::size_t d = 0; d < nd; ++d) fp[d] = 0;
@@ -136,7 +136,7 @@ void ElasticForceKernel::apply_generic(std::span<const double> u, std::span<doub
   const double* up = u.data();
   double* fp = f.data();
   const std::size_t nd = f.size();
-#pragma omp parallel
+#pragma omp parallel if (m_->n_elements() > 1024)
   {
 #pragma omp for schedule(static)
     for (std::size_t d = 0; d < nd; ++d) fp[d] = 0;

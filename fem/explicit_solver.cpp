@@ -93,7 +93,7 @@ void ExplicitSolver::forces(double t) {
     else elastic_force(m, vh_, kv_, buf_);
   }
   damped_ = al > 0 || be > 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nd > 8192)
   for (int d = 0; d < nd; ++d) {
     fext_[d] = extra_[d];
     if (damped_) fdamp_[d] = al * mass_[d] * vh_[d] + (be > 0 ? be * kv_[d] : 0.0);
@@ -125,7 +125,7 @@ void ExplicitSolver::advance() {
     vh_[d] = loads_.is_velocity(i) ? loads_.velocity(i, t_ + 0.5 * dt_)
                                    : (loads_.displacement(i, t_ + dt_) - u_[d]) / dt_;
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nd > 8192)
   for (int d = 0; d < nd; ++d) {
     vh_[d] += h * a_[d];
     du_[d] = dt_ * vh_[d];
@@ -145,7 +145,7 @@ void ExplicitSolver::accelerate() {
   constexpr int kBlock = 4096;
   const int nb = (nd + kBlock - 1) / kBlock;
   partial_.resize(4 * static_cast<std::size_t>(nb));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > 2)
   for (int b = 0; b < nb; ++b) {
     double ke = 0, wi = 0, we = 0, wd = 0;
     const int end = std::min(nd, (b + 1) * kBlock);

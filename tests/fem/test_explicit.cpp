@@ -182,7 +182,8 @@ TEST(Wave, RayleighDampedRunDissipatesAndBalancesEnergy) {
 TEST(Threads, ExplicitAndNewtonResultsIndependentOfThreadCount) {
   auto run_explicit = [](int threads) {
     omp_set_num_threads(threads);
-    auto m = bar(ElementType::Q8, 30, 8, 4, 1, 1e7, 0.3, 1000);
+    // Large enough for every parallel loop to run in parallel (see the if() clauses).
+    auto m = bar(ElementType::Q8, 50, 40, 4, 1, 1e7, 0.3, 1000);
     Loads loads;
     loads.dirichlet.push_back({m->mesh().node_sets.at("left"), 0, true, TimeFunction::ramp(1.0, 1e-3)});
     ExplicitSolver s(*m, loads, {});
@@ -192,7 +193,7 @@ TEST(Threads, ExplicitAndNewtonResultsIndependentOfThreadCount) {
   auto run_newton = [](int threads) {
     omp_set_num_threads(threads);
     const test::Cantilever cb;
-    return test::solve_cantilever(cb, ElementType::Q4, 40, 10).u;
+    return test::solve_cantilever(cb, ElementType::Q4, 100, 25).u;
   };
   const int saved = omp_get_max_threads();
   const auto e1 = run_explicit(1), e2 = run_explicit(2);
@@ -236,13 +237,13 @@ TEST(ElasticKernel, ColouredFastForceEqualsGenericInternalForce) {
 TEST(Threads, ExplicitGeneralMaterialPathIndependentOfThreadCount) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
-    auto m = bar(ElementType::Q4, 40, 10, 4, 1, 1e7, 0.3, 1000);
+    auto m = bar(ElementType::Q4, 100, 45, 4, 1, 1e7, 0.3, 1000);
     Loads loads;
     loads.dirichlet.push_back({m->mesh().node_sets.at("left"), 0, true, TimeFunction::ramp(1.0, 1e-3)});
     ExplicitOptions o;
     o.fast_elastic = false;
     ExplicitSolver s(*m, loads, o);
-    for (int i = 0; i < 200; ++i) s.step();
+    for (int i = 0; i < 40; ++i) s.step();
     EXPECT_FALSE(s.uses_fast_kernel());
     return std::vector<double>(s.displacement().begin(), s.displacement().end());
   };
