@@ -406,6 +406,15 @@ std::vector<std::pair<std::string, double>> series_row(const dem::DemSystem& s, 
       {"bonds", static_cast<double>(s.bonded_count())},
       {"broken_bonds", static_cast<double>(s.broken_bonds())},
   };
+  {
+    // Fabric tensor F = (1/N_c) sum_c n (x) n over active contacts (anisotropy of the network).
+    Mat2 fab = Mat2::Zero();
+    const auto cs = s.contacts();
+    for (const auto& c : cs) fab += c.normal * c.normal.transpose();
+    if (!cs.empty()) fab /= static_cast<double>(cs.size());
+    row.insert(row.end(), {{"contacts", static_cast<double>(cs.size())},
+                           {"fabric_xx", fab(0, 0)}, {"fabric_xy", fab(0, 1)}, {"fabric_yy", fab(1, 1)}});
+  }
   if (s.boundary == dem::Boundary::Periodic) {
     const Mat2 sig = s.stress();
     const double p = -0.5 * sig.trace();  // mean pressure, compression positive
