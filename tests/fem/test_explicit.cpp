@@ -140,7 +140,7 @@ TEST(Wave, TimeStepAboveTheLimitIsRefusedWithTheLimitInTheMessage) {
 
 namespace {
 // Cantilever plate, left edge fixed, free vibration from a bending velocity field.
-double energy_run(ElementType t, double alpha, double* loss = nullptr) {
+double energy_run(ElementType t, double alpha, double* loss = nullptr, double beta = 0) {
   auto m = bar(t, 12, 3, 4, 1, 1e7, 0.3, 1000);
   const Mesh& mesh = m->mesh();
   Loads loads;
@@ -148,6 +148,7 @@ double energy_run(ElementType t, double alpha, double* loss = nullptr) {
     loads.dirichlet.push_back({mesh.node_sets.at("left"), k, false, TimeFunction::constant(0)});
   ExplicitOptions o;
   o.rayleigh_alpha = alpha;
+  o.rayleigh_beta = beta;
   ExplicitSolver s(*m, loads, o);
   std::vector<double> v(m->n_dofs(), 0.0);
   for (int n = 0; n < mesh.n_nodes(); ++n) v[2 * n + 1] = 0.1 * std::sin(0.5 * kPi * mesh.nodes[n][0] / 4);
@@ -165,8 +166,8 @@ double energy_run(ElementType t, double alpha, double* loss = nullptr) {
   }
   const auto& en = s.energies();
   if (loss) *loss = (en.kinetic + en.internal) / e0;
-  std::printf("%s alpha=%g: max energy error %.2e over 3000 steps, K+W_int now %.3f of E0\n",
-              element_name(t).c_str(), alpha, drift, (en.kinetic + en.internal) / e0);
+  std::printf("%s alpha=%g beta=%g: max energy error %.2e over 3000 steps, K+W_int now %.3f of E0\n",
+              element_name(t).c_str(), alpha, beta, drift, (en.kinetic + en.internal) / e0);
   return drift;
 }
 }  // namespace
@@ -177,6 +178,13 @@ TEST(Wave, RayleighDampedRunDissipatesAndBalancesEnergy) {
   double left = 0;
   EXPECT_LT(energy_run(ElementType::Q4, 20.0, &left), 2e-3);
   EXPECT_LT(left, 0.5);  // damping took energy out, and the books still balance
+}
+
+TEST(Wave, StiffnessProportionalDampedRunBalancesEnergy) {
+  double left = 0;
+  // beta K damping: the books balance (damping work included) and energy was removed.
+  EXPECT_LT(energy_run(ElementType::Q8, 0.0, &left, 2e-4), 2e-3);
+  EXPECT_LT(left, 0.99);
 }
 
 TEST(Threads, ExplicitAndNewtonResultsIndependentOfThreadCount) {
