@@ -396,11 +396,8 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
   return 0;
 }
 
-int run_explicit(const CaseSpec& c, const FeModel& model, const Loads& loads,
-                 const std::vector<Probe>& probes, FeOutput& out, const RunOptions& opts,
-                 const std::string& label) {
-  ExplicitOptions o = c.expl;
-  ExplicitSolver s(model, loads, o);
+int run_explicit(const CaseSpec& c, ExplicitSolver& s, const std::vector<Probe>& probes,
+                 FeOutput& out, const RunOptions& opts, const std::string& label) {
   const auto nsteps = static_cast<long long>(std::ceil(c.t_end / s.dt() - 1e-9));
   std::fprintf(stderr, "[%s] explicit: dt=%.4g s (stable limit %.4g s), %lld steps\n", label.c_str(),
                s.dt(), s.critical_dt(), nsteps);
@@ -456,17 +453,16 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
   std::vector<Probe> probes;
   for (const auto& p : c.probes) probes.push_back({p.name, node_set(model->mesh(), p.set, p.where)});
   const std::string label = fs::path(opts.case_path).parent_path().filename().string();
-  if (c.type == "explicit") {  // refuse a too-large step before any output exists
-    ExplicitSolver check(*model, loads, c.expl);
-    (void)check;
-  }
+  // The explicit solver refuses a too-large step before any output exists.
+  std::unique_ptr<ExplicitSolver> expl;
+  if (c.type == "explicit") expl = std::make_unique<ExplicitSolver>(*model, loads, c.expl);
   std::fprintf(stderr, "[%s] %s: %d %s elements, %d nodes, %d Gauss points, %s analysis, %d thread(s)\n",
                label.c_str(), c.title.c_str(), model->n_elements(),
                element_name(model->mesh().type).c_str(), model->n_nodes(), model->n_points(),
                c.type.c_str(), omp_get_max_threads());
   FeOutput out(opts.out_dir, *model, opts.case_path, opts.case_text, omp_get_max_threads());
   const int rc = c.type == "static" ? run_static(c, *model, loads, probes, out, opts, label)
-                                    : run_explicit(c, *model, loads, probes, out, opts, label);
+                                    : run_explicit(c, *expl, probes, out, opts, label);
   if (rc == 0) {
     out.status("completed");
     out.close();
