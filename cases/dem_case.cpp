@@ -553,14 +553,21 @@ int run_dem_case(const core::Json& root, const RunOptions& opts) {
       const auto& st = c.stages[k];
       apply_stage(s, st, c);
       bool reached = false;
-      for (std::int64_t n = 0; n < stage_steps[k]; ++n) {
+      // Steps go in chunks up to the next output, check or stage end (DemSystem::run fuses
+      // the passes of consecutive steps); at most 256 steps, so Ctrl-C answers at once.
+      for (std::int64_t n = 0; n < stage_steps[k];) {
+        std::int64_t chunk = std::min<std::int64_t>(stage_steps[k] - n, 256);
+        chunk = std::min(chunk, c.interval - s.steps() % c.interval);
+        chunk = std::min(chunk, c.snapshot_interval - s.steps() % c.snapshot_interval);
+        if (st.until) chunk = std::min(chunk, st.until->check_interval - n % st.until->check_interval);
         try {
-          s.step();
+          s.run(chunk);
         } catch (const RunError&) {
           out.series(series_row(s, static_cast<int>(k), h0));  // the last state, for diagnosis
           throw;
         }
-        ++done;
+        n += chunk;
+        done += chunk;
         if (s.steps() % c.interval == 0) {
           out.series(series_row(s, static_cast<int>(k), h0));
           const auto e = s.energies();
@@ -568,7 +575,7 @@ int run_dem_case(const core::Json& root, const RunOptions& opts) {
           check_health(s, energy_scale);
         }
         if (s.steps() % c.snapshot_interval == 0) out.snapshot(s, c.contacts_out);
-        if (st.until && (n + 1) % st.until->check_interval == 0 && stage_reached(s, *st.until)) {
+        if (st.until && n % st.until->check_interval == 0 && stage_reached(s, *st.until)) {
           reached = true;
           break;
         }

@@ -11,8 +11,7 @@ Progress::Progress(std::string label, std::int64_t total_steps, bool enabled)
 
 void Progress::update(std::int64_t step, double time) {
   if (!enabled_) return;
-  // Reading the clock every step costs more than the check: look every 64 calls.
-  if ((++calls_ & 63) != 0) return;
+  // steady_clock::now() costs some 20 ns: cheap next to a time step or a chunk of them.
   const auto now = Clock::now();
   if (now - last_ < std::chrono::seconds(1)) return;
   last_ = now;

@@ -9,7 +9,7 @@ namespace fdem::core {
 class Progress {
  public:
   Progress(std::string label, std::int64_t total_steps, bool enabled = true);
-  void update(std::int64_t step, double time);  // cheap when called every step
+  void update(std::int64_t step, double time);  // prints if a second has passed
   void finish(std::int64_t step, double time);
 
  private:
@@ -19,7 +19,6 @@ class Progress {
   std::int64_t total_;
   bool enabled_;
   Clock::time_point start_, last_;
-  std::int64_t calls_ = 0;
 };
 
 }  // namespace fdem::core

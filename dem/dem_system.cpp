@@ -34,6 +34,32 @@ inline double wall_offset(const Wall& w, double x, double y, double& dx, double&
 
 
 
+// First half of a velocity-Verlet step for one disk: v += dt/2 F/m, x += dt (v + L x).
+// Accumulates the work of gravity and the largest displacements (rebuild and guard).
+inline void drift_one(int i, double hdt, double dt, const Mat2& L, bool affine, double gx, double gy,
+                      double* __restrict x, double* __restrict y, double* __restrict vx,
+                      double* __restrict vy, double* __restrict th, double* __restrict w,
+                      const double* __restrict fx, const double* __restrict fy,
+                      const double* __restrict tq, const double* __restrict im,
+                      const double* __restrict iI, const double* __restrict m,
+                      const double* __restrict xr, const double* __restrict yr, DriftSums& acc) {
+  vx[i] += hdt * fx[i] * im[i];
+  vy[i] += hdt * fy[i] * im[i];
+  w[i] += hdt * tq[i] * iI[i];
+  double ux = dt * vx[i], uy = dt * vy[i];
+  if (affine) {
+    ux += dt * (L(0, 0) * x[i] + L(0, 1) * y[i]);
+    uy += dt * (L(1, 0) * x[i] + L(1, 1) * y[i]);
+  }
+  x[i] += ux;
+  y[i] += uy;
+  th[i] += dt * w[i];
+  acc.wg += m[i] * (gx * ux + gy * uy);  // exact work of gravity: m g . (x_{n+1} - x_n)
+  const double ex = x[i] - xr[i], ey = y[i] - yr[i];
+  acc.maxd2 = std::max(acc.maxd2, ex * ex + ey * ey);
+  acc.maxu2 = std::max(acc.maxu2, ux * ux + uy * uy);
+}
+
 }  // namespace
 
 double DemSystem::stable_time_step() const {
@@ -106,7 +132,7 @@ void DemSystem::prepare() {
   own_fx_.assign(n, 0.0);
   own_fy_.assign(n, 0.0);
   own_t_.assign(n, 0.0);
-  partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 3), 0.0);
+  partial_.assign(static_cast<std::size_t>(n_blocks(n)) * std::max<std::size_t>(kPairStride, 3 * walls.size() + 4), 0.0);
   ledger_ = EnergyLedger{};
   pairs_ = PairList{};
   rebuild();
@@ -376,7 +402,7 @@ void DemSystem::gather_and_kick(bool kick) {
   const double gx = gravity.x(), gy = gravity.y();
   const double hdt = 0.5 * dt;
   const double alpha = local_damping;
-  const std::size_t stride = 3 * nw + 1;
+  const std::size_t stride = 3 * nw + 4;
   double* part = partial_.data();
   const Wall* wl = walls.data();
   wall_geom_.clear();  // capacity kept: no allocation after the first step
@@ -386,10 +412,21 @@ void DemSystem::gather_and_kick(bool kick) {
   const ContactLaw& wlaw = wall_law;
   const double step = force_dt_;
 
+  // Fused drift of the next step (see advance()).
+  const bool fuse = kick && fuse_next_;
+  const Mat2 Lnext = cell.L;
+  const bool affine = boundary == Boundary::Periodic && Lnext.squaredNorm() > 0;
+  double* __restrict px = p.x.data();
+  double* __restrict py = p.y.data();
+  double* __restrict th = p.theta.data();
+  const double* __restrict xr = xref_.data();
+  const double* __restrict yr = yref_.data();
+
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
     double* acc = part + b * stride;
     for (std::size_t k = 0; k < stride; ++k) acc[k] = 0.0;
+    DriftSums ds;
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
     for (int i = b * kBlock; i < i_end; ++i) {
       double Fx = ofx[i], Fy = ofy[i], T = ot[i];
@@ -473,6 +510,13 @@ void DemSystem::gather_and_kick(bool kick) {
       // The damping force acts over [n+1/2, n+3/2]: its power is taken with v_{n+1}.
       if constexpr (Energy)
         if (alpha > 0) acc[3 * nw] += (dFx * vx[i] + dFy * vy[i] + dT * w[i]) * step;
+      // Fused first half of the next step (same operations as the drift pass: same bits).
+      if (fuse) drift_one(i, hdt, dt, Lnext, affine, gx, gy, px, py, vx, vy, th, w, fx, fy, tq, im, iI, m, xr, yr, ds);
+    }
+    if (fuse) {
+      acc[3 * nw + 1] = ds.maxd2;
+      acc[3 * nw + 2] = ds.wg;
+      acc[3 * nw + 3] = ds.maxu2;
     }
   }
   auto& old = wall_force_old_;
@@ -482,6 +526,7 @@ void DemSystem::gather_and_kick(bool kick) {
     walls[iw].force.setZero();
   }
   double d_local = 0, d_wall = 0;
+  drift_sums_ = DriftSums{};
   for (int b = 0; b < nb; ++b) {
     const double* acc = part + b * stride;
     for (std::size_t iw = 0; iw < nw; ++iw) {
@@ -489,6 +534,11 @@ void DemSystem::gather_and_kick(bool kick) {
       d_wall += acc[3 * iw + 2];
     }
     d_local += acc[3 * nw];
+    if (fuse) {
+      drift_sums_.maxd2 = std::max(drift_sums_.maxd2, acc[3 * nw + 1]);
+      drift_sums_.wg += acc[3 * nw + 2];
+      drift_sums_.maxu2 = std::max(drift_sums_.maxu2, acc[3 * nw + 3]);
+    }
   }
   if constexpr (Energy) {
     ledger_.dissipated_local_damping += d_local;
@@ -515,95 +565,101 @@ void DemSystem::compute_forces(bool kick) {
       e ? pair_forces<Boundary::Periodic, true, true>() : pair_forces<Boundary::Periodic, false, true>();
       break;
   }
+  // A fused next drift needs the velocity gradient of the next step, which the servo
+  // sets from the stress just computed (what the start of the next step would do).
+  if (kick && fuse_next_ && boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_, dt);
   e ? gather_and_kick<true>(kick) : gather_and_kick<false>(kick);
 }
 
-void DemSystem::step() {
+void DemSystem::step() { advance(1); }
+
+void DemSystem::run(std::int64_t n) { advance(n); }
+
+// n velocity-Verlet steps. Between two steps of one call, the first half of the next step
+// (kick + drift) is fused into the last pass of the current one, saving a pass over the
+// particles; the arithmetic is the same, so the results are the same bits as n calls of
+// step(). After the call the state is at a full step (v_{n+1}), as queries expect.
+void DemSystem::advance(std::int64_t nsteps) {
   if (!prepared_) prepare();
   Particles& p = particles;
   const std::size_t n = p.size();
   const int nb = n_blocks(n);
-  const double hdt = 0.5 * dt;
-  if (boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_, dt);
-  for (auto& w : walls) w.update_servo();
-  const Mat2 L = cell.L;
-  const bool affine = boundary == Boundary::Periodic && L.squaredNorm() > 0;
-  const double gx = gravity.x(), gy = gravity.y();
-  double* part = partial_.data();
-  double* __restrict x = p.x.data();
-  double* __restrict y = p.y.data();
-  double* __restrict vx = p.vx.data();
-  double* __restrict vy = p.vy.data();
-  double* __restrict th = p.theta.data();
-  double* __restrict w = p.omega.data();
-  const double* __restrict fx = p.fx.data();
-  const double* __restrict fy = p.fy.data();
-  const double* __restrict tq = p.t.data();
-  const double* __restrict im = p.inv_m.data();
-  const double* __restrict iI = p.inv_I.data();
-  const double* __restrict m = p.m.data();
-  const double* __restrict xr = xref_.data();
-  const double* __restrict yr = yref_.data();
-  const double step_dt = dt;
-
+  for (std::int64_t k = 0; k < nsteps; ++k) {
+    DriftSums sums;
+    if (drifted_) {  // done at the end of the previous step, with the servo updated there
+      sums = drift_sums_;
+      drifted_ = false;
+    } else {
+      if (boundary == Boundary::Periodic) cell.update_velocity_gradient(stress_, dt);
+      for (auto& w : walls) w.update_servo();
+      const Mat2 L = cell.L;
+      const bool affine = boundary == Boundary::Periodic && L.squaredNorm() > 0;
+      const double gx = gravity.x(), gy = gravity.y(), hdt = 0.5 * dt, step_dt = dt;
+      double* part = partial_.data();
+      double* __restrict x = p.x.data();
+      double* __restrict y = p.y.data();
+      double* __restrict vx = p.vx.data();
+      double* __restrict vy = p.vy.data();
+      double* __restrict th = p.theta.data();
+      double* __restrict w = p.omega.data();
+      const double* __restrict fx = p.fx.data();
+      const double* __restrict fy = p.fy.data();
+      const double* __restrict tq = p.t.data();
+      const double* __restrict im = p.inv_m.data();
+      const double* __restrict iI = p.inv_I.data();
+      const double* __restrict m = p.m.data();
+      const double* __restrict xr = xref_.data();
+      const double* __restrict yr = yref_.data();
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
-  for (int b = 0; b < nb; ++b) {
-    double maxd2 = 0, wg = 0, maxu2 = 0;
-    const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
-    for (int i = b * kBlock; i < i_end; ++i) {
-      vx[i] += hdt * fx[i] * im[i];
-      vy[i] += hdt * fy[i] * im[i];
-      w[i] += hdt * tq[i] * iI[i];
-      double ux = step_dt * vx[i], uy = step_dt * vy[i];
-      if (affine) {
-        ux += step_dt * (L(0, 0) * x[i] + L(0, 1) * y[i]);
-        uy += step_dt * (L(1, 0) * x[i] + L(1, 1) * y[i]);
+      for (int b = 0; b < nb; ++b) {
+        DriftSums ds;
+        const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
+        for (int i = b * kBlock; i < i_end; ++i)
+          drift_one(i, hdt, step_dt, L, affine, gx, gy, x, y, vx, vy, th, w, fx, fy, tq, im, iI, m, xr, yr, ds);
+        part[3 * b] = ds.maxd2;
+        part[3 * b + 1] = ds.wg;
+        part[3 * b + 2] = ds.maxu2;
       }
-      x[i] += ux;
-      y[i] += uy;
-      th[i] += step_dt * w[i];
-      wg += m[i] * (gx * ux + gy * uy);  // exact work of gravity: m g . (x_{n+1} - x_n)
-      const double ex = x[i] - xr[i], ey = y[i] - yr[i];
-      maxd2 = std::max(maxd2, ex * ex + ey * ey);
-      maxu2 = std::max(maxu2, ux * ux + uy * uy);
+      for (int b = 0; b < nb; ++b) {
+        sums.maxd2 = std::max(sums.maxd2, part[3 * b]);
+        sums.wg += part[3 * b + 1];
+        sums.maxu2 = std::max(sums.maxu2, part[3 * b + 2]);
+      }
     }
-    part[3 * b] = maxd2;
-    part[3 * b + 1] = wg;
-    part[3 * b + 2] = maxu2;
-  }
-  double maxd2 = 0, wg = 0, maxu2 = 0;
-  for (int b = 0; b < nb; ++b) {
-    maxd2 = std::max(maxd2, part[3 * b]);
-    wg += part[3 * b + 1];
-    maxu2 = std::max(maxu2, part[3 * b + 2]);
-  }
-  // A disk that moves more than half the smallest radius in one step can jump over a
-  // contact (or through a wall) unseen: stop instead of giving silently wrong physics.
-  if (!(maxu2 <= 0.25 * rmin_ * rmin_))
-    throw RunError("a disk moved " + std::to_string(std::sqrt(maxu2)) + " m in one step at step " +
-                   std::to_string(steps_ + 1) + ", more than half the smallest radius (" +
-                   std::to_string(0.5 * rmin_) + " m): velocities are too high for dt, or the run blew up");
-  Mat2 stress_before = stress_;
-  double area_before = boundary == Boundary::Periodic ? cell.area() : 0.0;
-  if (boundary == Boundary::Periodic) cell.advance(dt);
-  for (auto& wall : walls) wall.advance(dt);
-  time_ += dt;
-  ++steps_;
+    // A disk that moves more than half the smallest radius in one step can jump over a
+    // contact (or through a wall) unseen: stop instead of giving silently wrong physics.
+    if (!(sums.maxu2 <= 0.25 * rmin_ * rmin_))
+      throw RunError("a disk moved " + std::to_string(std::sqrt(sums.maxu2)) + " m in one step at step " +
+                     std::to_string(steps_ + 1) + ", more than half the smallest radius (" +
+                     std::to_string(0.5 * rmin_) + " m): velocities are too high for dt, or the run blew up");
+    const Mat2 L = cell.L;  // the velocity gradient of this step's drift
+    const Mat2 stress_before = stress_;
+    const double area_before = boundary == Boundary::Periodic ? cell.area() : 0.0;
+    if (boundary == Boundary::Periodic) cell.advance(dt);
+    for (auto& wall : walls) wall.advance(dt);
+    time_ += dt;
+    ++steps_;
 
-  // Rebuild when two particles may have closed the skin: each moved up to sqrt(maxd2),
-  // and the periodic images moved with the cell vectors.
-  double drift = 2 * std::sqrt(maxd2);
-  if (boundary == Boundary::Periodic)
-    drift += (cell.h - href_).col(0).norm() + (cell.h - href_).col(1).norm();
-  if (drift > skin || rebuild_requested_) rebuild();
-  compute_forces(true);
-  if (track_energy) {
-    ledger_.work_gravity += wg;
-    if (boundary == Boundary::Periodic) {
-      // Boundary work on the assembly, A sigma : L dt (trapezoid in sigma and A).
-      const double a = 0.5 * (area_before + cell.area());
-      const Mat2 s = 0.5 * (stress_before + stress_);
-      ledger_.work_cell += a * (s.array() * L.array()).sum() * dt;
+    // Rebuild when two particles may have closed the skin: each moved up to sqrt(maxd2),
+    // and the periodic images moved with the cell vectors.
+    double drift = 2 * std::sqrt(sums.maxd2);
+    if (boundary == Boundary::Periodic)
+      drift += (cell.h - href_).col(0).norm() + (cell.h - href_).col(1).norm();
+    if (drift > skin || rebuild_requested_) rebuild();
+    fuse_next_ = k + 1 < nsteps && !rebuild_requested_;
+    compute_forces(true);
+    if (fuse_next_) {
+      for (auto& w : walls) w.update_servo();  // what the next step would do first
+      drifted_ = true;
+    }
+    if (track_energy) {
+      ledger_.work_gravity += sums.wg;
+      if (boundary == Boundary::Periodic) {
+        // Boundary work on the assembly, A sigma : L dt (trapezoid in sigma and A).
+        const double a = 0.5 * (area_before + cell.area());
+        const Mat2 s = 0.5 * (stress_before + stress_);
+        ledger_.work_cell += a * (s.array() * L.array()).sum() * dt;
+      }
     }
   }
 }

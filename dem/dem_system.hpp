@@ -37,6 +37,12 @@ struct WallGeom {
   }
 };
 
+// Reductions of the drift half-step: largest squared displacement since the last rebuild,
+// work of gravity, largest squared displacement in the step.
+struct DriftSums {
+  double maxd2 = 0, wg = 0, maxu2 = 0;
+};
+
 // One contact of the network, for output and analysis.
 struct ContactRecord {
   std::int32_t i, j;  // particle indices (current storage order)
@@ -68,9 +74,7 @@ class DemSystem {
   // records the initial energy. Throws InputError on an inconsistent model.
   void prepare();
   void step();
-  void run(std::int64_t n) {
-    for (std::int64_t k = 0; k < n; ++k) step();
-  }
+  void run(std::int64_t n);  // n steps, the same bits as n calls of step(), a little faster
   // Rebuild at the next step whatever the displacements (tests, after editing particles).
   void request_rebuild() { rebuild_requested_ = true; }
 
@@ -101,6 +105,7 @@ class DemSystem {
   const std::vector<ContactState>& wall_state() const { return wall_state_; }
 
  private:
+  void advance(std::int64_t n);
   void rebuild();
   void compute_forces(bool kick);
   template <Boundary B, bool Energy, bool Stress>
@@ -127,6 +132,9 @@ class DemSystem {
   Mat2 stress_ = Mat2::Zero();
   bool need_stress_ = false;
   bool rebuild_requested_ = false;
+  bool fuse_next_ = false;  // the current force pass also does the next step's drift
+  bool drifted_ = false;    // ... and it has: the next step starts after its drift
+  DriftSums drift_sums_;
   bool prepared_ = false;
   EnergyLedger ledger_;  // integrals (work, dissipation) only
 };
