@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
@@ -23,11 +25,18 @@ std::string text_of(const std::string& p) {
   return b.str();
 }
 
+// A scratch path unique to this test and process (ctest -j and other build trees run
+// the same tests concurrently).
+std::string scratch(const std::string& name) {
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  return ::testing::TempDir() + "/fdem_fem_" + std::to_string(::getpid()) + "_" + t->name() + "_" + name;
+}
+
 cases::RunOptions options(const std::string& case_path, const std::string& out) {
   cases::RunOptions o;
   o.case_path = case_path;
   o.case_text = text_of(case_path);
-  o.out_dir = ::testing::TempDir() + "/" + out;
+  o.out_dir = scratch(out);
   o.progress = false;
   return o;
 }
@@ -44,7 +53,7 @@ std::string error_of(const std::string& base, const std::function<void(Json&)>& 
   const std::string p = kCases + base + "/case.json";
   Json j = core::load_json_file(p);
   edit(j);
-  const std::string tmp = ::testing::TempDir() + "/bad_" + base + ".json";
+  const std::string tmp = scratch("bad_" + base + ".json");
   std::ofstream(tmp) << j.dump(1);
   try {
     cases::run_fem_case(j, options(tmp, "bad_" + base));
@@ -184,7 +193,7 @@ TEST(FeCaseErrors, FailingRunThrowsRunErrorAndKeepsOutputValid) {
   b = Json{{"type", "pressure"}, {"set", "footing"}, {"function", "ramp"}, {"value", 8e4}, {"t_ramp", 1}};
   j["static"]["dt_min"] = 1e-3;
   j["static"]["max_iterations"] = 12;
-  const std::string tmp = ::testing::TempDir() + "/failing_footing.json";
+  const std::string tmp = scratch("failing_footing.json");
   std::ofstream(tmp) << j.dump(1);
   const auto o = options(tmp, "failing_footing");
   try {

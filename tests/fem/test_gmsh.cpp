@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include <unistd.h>
+
 #include "core/error.hpp"
 #include "fem/gmsh_reader.hpp"
 #include "test_util.hpp"
@@ -40,7 +42,7 @@ void uniaxial(const Mesh& mesh_in) {
 }
 
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const std::string p = ::testing::TempDir() + "/" + name;
+  const std::string p = ::testing::TempDir() + "/fdem_fem_" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(p) << text;
   return p;
 }
