@@ -124,10 +124,19 @@ int bench_dem(int argc, char** argv) {
       if (k + 1 >= argc) throw InputError("fdem bench dem: " + o + " needs a value");
       return argv[++k];
     };
-    if (o == "--particles") a.particles = std::stoi(next());
-    else if (o == "--threads") a.threads = std::stoi(next());
-    else if (o == "--steps") a.steps = std::stol(next());
-    else if (o == "--warmup") a.warmup = std::stol(next());
+    auto integer = [&](const std::string& v) {
+      try {
+        std::size_t used = 0;
+        const long x = std::stol(v, &used);
+        if (used == v.size()) return x;
+      } catch (const std::exception&) {
+      }
+      throw InputError("fdem bench dem: " + o + " needs an integer, got \"" + v + "\"");
+    };
+    if (o == "--particles") a.particles = static_cast<int>(integer(next()));
+    else if (o == "--threads") a.threads = static_cast<int>(integer(next()));
+    else if (o == "--steps") a.steps = integer(next());
+    else if (o == "--warmup") a.warmup = integer(next());
     else if (o == "--data") a.data = next();
     else if (o == "--no-thread-check") a.check_threads = false;
     else if (o == "--help" || o == "-h") { usage(); return 0; }
@@ -135,7 +144,8 @@ int bench_dem(int argc, char** argv) {
   }
   if (a.particles != 10000 && a.particles != 100000)
     throw InputError("fdem bench dem: --particles must be 10000 or 100000");
-  if (a.threads < 1) throw InputError("fdem bench dem: --threads must be >= 1");
+  if (a.threads < 1 || a.threads > 1024) throw InputError("fdem bench dem: --threads must be in [1, 1024]");
+  if (a.warmup < 0) throw InputError("fdem bench dem: --warmup must be >= 0");
   const long steps = a.steps > 0 ? a.steps : (a.particles == 10000 ? 10000 : 3000);
   const Result r = run_once(a, a.threads, steps);
   std::printf("benchmark=dem_bed\nparticles=%d\nthreads=%d\ntimed_steps=%ld\nwarmup_steps=%ld\n"

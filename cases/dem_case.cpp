@@ -455,7 +455,7 @@ void check_health(const dem::DemSystem& s, double energy_scale) {
   }
 }
 
-void apply_stage(dem::DemSystem& s, const StageSection& st, const DemCase& c) {
+void apply_stage(dem::DemSystem& s, const StageSection& st) {
   if (st.friction) {
     auto p = s.law.p;
     p.mu = *st.friction;
@@ -496,7 +496,6 @@ void apply_stage(dem::DemSystem& s, const StageSection& st, const DemCase& c) {
         w.servo_gain = ws.gain;
         w.max_speed = ws.max_speed;
       }
-  (void)c;
 }
 
 bool stage_reached(const dem::DemSystem& s, const UntilSection& u) {
@@ -521,6 +520,9 @@ std::string describe_dem_case() {
 }
 
 int run_dem_case(const core::Json& root, const RunOptions& opts) {
+  if (!opts.restart.empty())
+    throw InputError("fdem run --restart: DEM runs do not restart from checkpoints; continue from a "
+                     "saved packing instead (particles.source = file)");
   const std::string case_dir = fs::path(opts.case_path).parent_path().string();
   const DemCase c = read_case(Section(root, opts.case_path), case_dir.empty() ? "." : case_dir);
   std::vector<dem::PairHistoryRecord> history;
@@ -551,7 +553,7 @@ int run_dem_case(const core::Json& root, const RunOptions& opts) {
   try {
     for (std::size_t k = 0; k < c.stages.size(); ++k) {
       const auto& st = c.stages[k];
-      apply_stage(s, st, c);
+      apply_stage(s, st);
       bool reached = false;
       // Steps go in chunks up to the next output, check or stage end (DemSystem::run fuses
       // the passes of consecutive steps); at most 256 steps, so Ctrl-C answers at once.
