@@ -16,6 +16,8 @@ option(FDEM_NATIVE "Tune for the build machine (-march=native)" ON)
 option(FDEM_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra)
+# sqrt without the errno check (no code reads errno): keeps contact kernels branch-free.
+add_compile_options(-fno-math-errno)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(FDEM_NATIVE)

@@ -35,14 +35,13 @@ inline double wall_offset(const Wall& w, double x, double y, double& dx, double&
 
 
 // First half of a velocity-Verlet step for one disk: v += dt/2 F/m, x += dt (v + L x).
-// Accumulates the work of gravity and the largest displacements (rebuild and guard).
+// Accumulates the work of gravity and the largest displacement of the step.
 inline void drift_one(int i, double hdt, double dt, const Mat2& L, bool affine, double gx, double gy,
                       double* __restrict x, double* __restrict y, double* __restrict vx,
                       double* __restrict vy, double* __restrict th, double* __restrict w,
                       const double* __restrict fx, const double* __restrict fy,
                       const double* __restrict tq, const double* __restrict im,
-                      const double* __restrict iI, const double* __restrict m,
-                      const double* __restrict xr, const double* __restrict yr, DriftSums& acc) {
+                      const double* __restrict iI, const double* __restrict m, DriftSums& acc) {
   vx[i] += hdt * fx[i] * im[i];
   vy[i] += hdt * fy[i] * im[i];
   w[i] += hdt * tq[i] * iI[i];
@@ -55,8 +54,6 @@ inline void drift_one(int i, double hdt, double dt, const Mat2& L, bool affine, 
   y[i] += uy;
   th[i] += dt * w[i];
   acc.wg += m[i] * (gx * ux + gy * uy);  // exact work of gravity: m g . (x_{n+1} - x_n)
-  const double ex = x[i] - xr[i], ey = y[i] - yr[i];
-  acc.maxd2 = std::max(acc.maxd2, ex * ex + ey * ey);
   acc.maxu2 = std::max(acc.maxu2, ux * ux + uy * uy);
 }
 
@@ -218,8 +215,7 @@ void DemSystem::rebuild() {
       pairs_.state[k] = t;
     }
   pairs_.resize_results();
-  xref_ = p.x;
-  yref_ = p.y;
+  drift_bound_ = 0.0;
   href_ = cell.h;
   ++rebuilds_;
   rebuild_requested_ = false;
@@ -256,9 +252,11 @@ void DemSystem::pair_forces() {
   ContactState* __restrict st = pairs_.state.data();
   double* __restrict ofx = pairs_.fx.data();
   double* __restrict ofy = pairs_.fy.data();
-  double* __restrict own_fx = own_fx_.data();  // sum over the pairs where i is first
-  double* __restrict own_fy = own_fy_.data();
-  double* __restrict own_t = own_t_.data();
+  // Sum over the pairs where i is first. Without energy tracking nothing reads the previous
+  // forces during this pass, so the sum goes straight into F (one array stream less).
+  double* __restrict own_fx = Energy ? own_fx_.data() : particles.fx.data();
+  double* __restrict own_fy = Energy ? own_fy_.data() : particles.fy.data();
+  double* __restrict own_t = Energy ? own_t_.data() : particles.t.data();
   double* __restrict otj = pairs_.tj.data();
   const Mat2 h = cell.h, L = cell.L;
   const double step = force_dt_;
@@ -386,9 +384,9 @@ void DemSystem::gather_and_kick(bool kick) {
   const std::int32_t* __restrict rpair = pairs_.rpair.data();
   const double* __restrict qfx = pairs_.fx.data();
   const double* __restrict qfy = pairs_.fy.data();
-  const double* __restrict ofx = own_fx_.data();
-  const double* __restrict ofy = own_fy_.data();
-  const double* __restrict ot = own_t_.data();
+  const double* ofx = own_fx_.data();  // (Energy only: otherwise the sums are in fx, fy, t)
+  const double* ofy = own_fy_.data();
+  const double* ot = own_t_.data();
   const double* __restrict qtj = pairs_.tj.data();
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
@@ -419,8 +417,6 @@ void DemSystem::gather_and_kick(bool kick) {
   double* __restrict px = p.x.data();
   double* __restrict py = p.y.data();
   double* __restrict th = p.theta.data();
-  const double* __restrict xr = xref_.data();
-  const double* __restrict yr = yref_.data();
 
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
   for (int b = 0; b < nb; ++b) {
@@ -429,7 +425,16 @@ void DemSystem::gather_and_kick(bool kick) {
     DriftSums ds;
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
     for (int i = b * kBlock; i < i_end; ++i) {
-      double Fx = ofx[i], Fy = ofy[i], T = ot[i];
+      double Fx, Fy, T;
+      if constexpr (Energy) {
+        Fx = ofx[i];
+        Fy = ofy[i];
+        T = ot[i];
+      } else {
+        Fx = fx[i];
+        Fy = fy[i];
+        T = tq[i];
+      }
       for (std::int32_t k = rstart[i]; k < rstart[i + 1]; ++k) {
         const std::int32_t q = rpair[k];
         Fx += qfx[q];
@@ -511,12 +516,11 @@ void DemSystem::gather_and_kick(bool kick) {
       if constexpr (Energy)
         if (alpha > 0) acc[3 * nw] += (dFx * vx[i] + dFy * vy[i] + dT * w[i]) * step;
       // Fused first half of the next step (same operations as the drift pass: same bits).
-      if (fuse) drift_one(i, hdt, dt, Lnext, affine, gx, gy, px, py, vx, vy, th, w, fx, fy, tq, im, iI, m, xr, yr, ds);
+      if (fuse) drift_one(i, hdt, dt, Lnext, affine, gx, gy, px, py, vx, vy, th, w, fx, fy, tq, im, iI, m, ds);
     }
     if (fuse) {
-      acc[3 * nw + 1] = ds.maxd2;
-      acc[3 * nw + 2] = ds.wg;
-      acc[3 * nw + 3] = ds.maxu2;
+      acc[3 * nw + 1] = ds.wg;
+      acc[3 * nw + 2] = ds.maxu2;
     }
   }
   auto& old = wall_force_old_;
@@ -535,9 +539,8 @@ void DemSystem::gather_and_kick(bool kick) {
     }
     d_local += acc[3 * nw];
     if (fuse) {
-      drift_sums_.maxd2 = std::max(drift_sums_.maxd2, acc[3 * nw + 1]);
-      drift_sums_.wg += acc[3 * nw + 2];
-      drift_sums_.maxu2 = std::max(drift_sums_.maxu2, acc[3 * nw + 3]);
+      drift_sums_.wg += acc[3 * nw + 1];
+      drift_sums_.maxu2 = std::max(drift_sums_.maxu2, acc[3 * nw + 2]);
     }
   }
   if constexpr (Energy) {
@@ -608,22 +611,18 @@ void DemSystem::advance(std::int64_t nsteps) {
       const double* __restrict im = p.inv_m.data();
       const double* __restrict iI = p.inv_I.data();
       const double* __restrict m = p.m.data();
-      const double* __restrict xr = xref_.data();
-      const double* __restrict yr = yref_.data();
 #pragma omp parallel for schedule(static) if (nb >= kMinParallelBlocks)
       for (int b = 0; b < nb; ++b) {
         DriftSums ds;
         const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
         for (int i = b * kBlock; i < i_end; ++i)
-          drift_one(i, hdt, step_dt, L, affine, gx, gy, x, y, vx, vy, th, w, fx, fy, tq, im, iI, m, xr, yr, ds);
-        part[3 * b] = ds.maxd2;
-        part[3 * b + 1] = ds.wg;
-        part[3 * b + 2] = ds.maxu2;
+          drift_one(i, hdt, step_dt, L, affine, gx, gy, x, y, vx, vy, th, w, fx, fy, tq, im, iI, m, ds);
+        part[2 * b] = ds.wg;
+        part[2 * b + 1] = ds.maxu2;
       }
       for (int b = 0; b < nb; ++b) {
-        sums.maxd2 = std::max(sums.maxd2, part[3 * b]);
-        sums.wg += part[3 * b + 1];
-        sums.maxu2 = std::max(sums.maxu2, part[3 * b + 2]);
+        sums.wg += part[2 * b];
+        sums.maxu2 = std::max(sums.maxu2, part[2 * b + 1]);
       }
     }
     // A disk that moves more than half the smallest radius in one step can jump over a
@@ -640,9 +639,11 @@ void DemSystem::advance(std::int64_t nsteps) {
     time_ += dt;
     ++steps_;
 
-    // Rebuild when two particles may have closed the skin: each moved up to sqrt(maxd2),
-    // and the periodic images moved with the cell vectors.
-    double drift = 2 * std::sqrt(sums.maxd2);
+    // Rebuild when two particles may have closed the skin. No disk moved more than the sum
+    // over the steps since the last rebuild of the largest step displacement (a bound that
+    // needs no reference positions to read); the periodic images moved with the cell vectors.
+    drift_bound_ += std::sqrt(sums.maxu2);
+    double drift = 2 * drift_bound_;
     if (boundary == Boundary::Periodic)
       drift += (cell.h - href_).col(0).norm() + (cell.h - href_).col(1).norm();
     if (drift > skin || rebuild_requested_) rebuild();

@@ -37,10 +37,9 @@ struct WallGeom {
   }
 };
 
-// Reductions of the drift half-step: largest squared displacement since the last rebuild,
-// work of gravity, largest squared displacement in the step.
+// Reductions of the drift half-step: work of gravity, largest squared displacement.
 struct DriftSums {
-  double maxd2 = 0, wg = 0, maxu2 = 0;
+  double wg = 0, maxu2 = 0;
 };
 
 // One contact of the network, for output and analysis.
@@ -116,7 +115,7 @@ class DemSystem {
 
   PairList pairs_;
   std::vector<ContactState> wall_state_;
-  std::vector<double> xref_, yref_;  // positions at the last rebuild
+  double drift_bound_ = 0;           // bound on any displacement since the last rebuild
   Mat2 href_ = Mat2::Identity();
   std::vector<double> funbal_;       // |net force| before local damping
   std::vector<double> own_fx_, own_fy_, own_t_;  // force from the pairs where i is first
