@@ -2,3 +2,4 @@ fdem_test(test_fem SOURCES test_patch.cpp test_cantilever.cpp test_lame.cpp test
 if(TARGET fdem_cases)
   fdem_test(test_fem_cases SOURCES test_cases.cpp LIBS fdem_cases)
 endif()
+fdem_test(test_fem_long SOURCES test_footing_long.cpp LIBS fdem_fem LABEL long)
