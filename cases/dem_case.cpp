@@ -12,6 +12,7 @@
 
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/interrupt.hpp"
 #include "core/progress.hpp"
 #include "dem/dem_system.hpp"
@@ -80,7 +81,7 @@ ParticlesSection read_particles(Section s, const std::string& case_dir) {
           if (!v.is_number()) s.fail(key, "entries must be numbers");
           row.push_back(v.get<double>());
         }
-        if (!(row[2] > 0)) s.fail(key, "radius " + std::to_string(row[2]) + " is outside the allowed range (0, inf) m");
+        if (!(row[2] > 0)) s.fail(key, "radius " + core::fmt(row[2]) + " is outside the allowed range (0, inf) m");
         out.list.push_back(row);
       }
     }
@@ -368,9 +369,9 @@ dem::DemSystem build_system(const DemCase& c, const RunOptions& opts,
     s.dt = *c.dt;
     const double lim = s.stable_time_step();
     if (s.dt > lim)
-      throw InputError(opts.case_path + ": $.time.dt: " + std::to_string(s.dt) +
-                       " s is above the stable limit " + std::to_string(lim) +
-                       " s = 0.3 sqrt(m_min/k_max); allowed range (0, " + std::to_string(lim) + "]");
+      throw InputError(opts.case_path + ": $.time.dt: " + core::fmt(s.dt) +
+                       " s is above the stable limit " + core::fmt(lim) +
+                       " s = 0.3 sqrt(m_min/k_max); allowed range (0, " + core::fmt(lim) + "]");
   } else {
     s.dt = c.dt_factor * s.stable_time_step() / 0.3;
   }
@@ -440,17 +441,17 @@ std::vector<std::pair<std::string, double>> series_row(const dem::DemSystem& s, 
 void check_health(const dem::DemSystem& s, double energy_scale) {
   const auto e = s.energies();
   if (!std::isfinite(e.kinetic) || !std::isfinite(e.elastic))
-    throw RunError("non-finite energy at step " + std::to_string(s.steps()) + " (t = " + std::to_string(s.time()) +
+    throw RunError("non-finite energy at step " + std::to_string(s.steps()) + " (t = " + core::fmt(s.time()) +
                    " s): the run blew up; lower the time step or check the stiffnesses");
   const double ov = s.max_relative_overlap();
   if (ov > 0.5)
-    throw RunError("overlap of " + std::to_string(ov) + " times the smaller radius at step " + std::to_string(s.steps()) +
+    throw RunError("overlap of " + core::fmt(ov) + " times the smaller radius at step " + std::to_string(s.steps()) +
                    ": disks pass through each other; kn is too small for the loading or dt too large");
   if (s.track_energy) {
     const double err = std::abs(e.balance_error(s.initial_energy()));
     const double scale = std::max({energy_scale, e.kinetic + e.elastic, std::abs(e.work_in()), 1e-300});
     if (err > 0.25 * scale)
-      throw RunError("energy balance error " + std::to_string(err) + " J/m is " + std::to_string(err / scale) +
+      throw RunError("energy balance error " + core::fmt(err) + " J/m is " + core::fmt(err / scale) +
                      " of the energy in play at step " + std::to_string(s.steps()) + ": energy grows, the run is unstable");
   }
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "dem/neighbor_search.hpp"
 
 namespace fdem::dem {
@@ -84,8 +85,8 @@ void DemSystem::prepare() {
   if (!(dt > 0)) throw InputError("time step must be > 0");
   const double dt_max = stable_time_step();
   if (dt > dt_max)
-    throw InputError("time step " + std::to_string(dt) + " s is above the stable limit " +
-                     std::to_string(dt_max) + " s (0.3 sqrt(m_min / k_max))");
+    throw InputError("time step " + core::fmt(dt) + " s is above the stable limit " +
+                     core::fmt(dt_max) + " s (0.3 sqrt(m_min / k_max))");
   if (!(skin > 0)) throw InputError("neighbour skin must be > 0");
   if (!(local_damping >= 0 && local_damping < 1))
     throw InputError("local damping must be in [0, 1)");
@@ -628,9 +629,9 @@ void DemSystem::advance(std::int64_t nsteps) {
     // A disk that moves more than half the smallest radius in one step can jump over a
     // contact (or through a wall) unseen: stop instead of giving silently wrong physics.
     if (!(sums.maxu2 <= 0.25 * rmin_ * rmin_))
-      throw RunError("a disk moved " + std::to_string(std::sqrt(sums.maxu2)) + " m in one step at step " +
+      throw RunError("a disk moved " + core::fmt(std::sqrt(sums.maxu2)) + " m in one step at step " +
                      std::to_string(steps_ + 1) + ", more than half the smallest radius (" +
-                     std::to_string(0.5 * rmin_) + " m): velocities are too high for dt, or the run blew up");
+                     core::fmt(0.5 * rmin_) + " m): velocities are too high for dt, or the run blew up");
     const Mat2 L = cell.L;  // the velocity gradient of this step's drift
     const Mat2 stress_before = stress_;
     const double area_before = boundary == Boundary::Periodic ? cell.area() : 0.0;

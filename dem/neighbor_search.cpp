@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace fdem::dem {
 
@@ -50,8 +51,8 @@ BinGrid make_bin_grid(const Particles& p, Boundary boundary, const PeriodicCell&
   g.ny = std::max(1, static_cast<int>(std::floor(wy / cutoff)));
   if ((g.periodic_x && g.nx < 3) || (g.periodic_y && g.ny < 3))
     throw InputError("periodic domain too small: it must be at least 3 neighbour cutoffs (" +
-                     std::to_string(cutoff) + " m = largest diameter + skin) across, width is " +
-                     std::to_string(g.periodic_x && g.nx < 3 ? wx : wy) + " m");
+                     core::fmt(cutoff) + " m = largest diameter + skin) across, width is " +
+                     core::fmt(g.periodic_x && g.nx < 3 ? wx : wy) + " m");
   // A particle flung far away must not make the open grid huge: cap bins at ~4 per disk.
   const double cap = 4.0 * static_cast<double>(std::max<std::size_t>(n, 16));
   while (static_cast<double>(g.nx) * g.ny > cap) {
