@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Cantilever (cases/fe_cantilever): deflection of the axis against Timoshenko's closed form.
 Usage: plot_fe_cantilever.py run.h5 [--out DIR]"""
-import argparse, json, os, re
+from fe_plot_common import case_json, parse_args, save
 import h5py, numpy as np
 import matplotlib
 matplotlib.use("Agg")
@@ -9,13 +9,9 @@ import matplotlib.pyplot as plt
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("h5")
-    ap.add_argument("--out", default=".")
-    a = ap.parse_args()
+    a = parse_args(__doc__)
     with h5py.File(a.h5, "r") as f:
-        t = f["/meta"].attrs["case_text"]
-        c = json.loads(re.sub(r"//[^\n]*", "", t.decode() if isinstance(t, bytes) else t))
+        c = case_json(f)
         last = str(max(int(k) for k in f["/fields"].keys()))
         x = f["/mesh/nodes"][...]
         u = f[f"/fields/{last}/displacement"][...]
@@ -40,9 +36,7 @@ def main():
     ax.set_title("Cantilever, end load P = %.0f kN/m" % (P / 1e3))
     ax.legend()
     fig.tight_layout()
-    os.makedirs(a.out, exist_ok=True)
-    fig.savefig(os.path.join(a.out, "cantilever_deflection.png"), dpi=120)
-    print("wrote", os.path.join(a.out, "cantilever_deflection.png"))
+    print("wrote", save(fig, a.out, "cantilever_deflection.png"))
 
 
 if __name__ == "__main__":

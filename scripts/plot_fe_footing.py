@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Strip footing (cases/fe_footing): footing pressure q/c versus settlement with the
 Prandtl bearing capacity (2 + pi) c. Usage: plot_fe_footing.py run.h5 [--out DIR]"""
-import argparse, json, os, re
+from fe_plot_common import case_json, parse_args, save
 import h5py, numpy as np
 import matplotlib
 matplotlib.use("Agg")
@@ -9,13 +9,9 @@ import matplotlib.pyplot as plt
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("h5")
-    ap.add_argument("--out", default=".")
-    a = ap.parse_args()
+    a = parse_args(__doc__)
     with h5py.File(a.h5, "r") as f:
-        t = f["/meta"].attrs["case_text"]
-        c = json.loads(re.sub(r"//[^\n]*", "", t.decode() if isinstance(t, bytes) else t))
+        c = case_json(f)
         uy = f["/series/footing_uy"][...]
         fy = f["/series/footing_fy"][...]
     coh = c["materials"][0]["cohesion"]
@@ -32,9 +28,7 @@ def main():
     ax.set_title("Strip footing on Tresca soil")
     ax.legend(loc="lower right")
     fig.tight_layout()
-    os.makedirs(a.out, exist_ok=True)
-    fig.savefig(os.path.join(a.out, "footing_load_settlement.png"), dpi=120)
-    print("wrote", os.path.join(a.out, "footing_load_settlement.png"))
+    print("wrote", save(fig, a.out, "footing_load_settlement.png"))
 
 
 if __name__ == "__main__":

@@ -1,25 +1,15 @@
 #!/usr/bin/env python3
 """Lamé cylinder (cases/fe_lame): sigma_r, sigma_theta at the Gauss points versus r against
 the closed form; prints the largest errors. Usage: plot_fe_lame.py run.h5 [--out DIR]"""
-import argparse, json, os, re
+from fe_plot_common import case_json, parse_args, save
 import h5py, numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
-def case_json(f):
-    text = f["/meta"].attrs["case_text"]
-    text = text.decode() if isinstance(text, bytes) else text
-    text = re.sub(r"//[^\n]*", "", text)
-    return json.loads(text)
-
-
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("h5")
-    ap.add_argument("--out", default=".")
-    a = ap.parse_args()
+    a = parse_args(__doc__)
     with h5py.File(a.h5, "r") as f:
         c = case_json(f)
         last = str(max(int(k) for k in f["/fields"].keys()))
@@ -53,9 +43,7 @@ def main():
     ax.set_title("Lamé cylinder, internal pressure %.0f kPa" % (p / 1e3))
     ax.legend()
     fig.tight_layout()
-    os.makedirs(a.out, exist_ok=True)
-    fig.savefig(os.path.join(a.out, "lame_stress.png"), dpi=120)
-    print("wrote", os.path.join(a.out, "lame_stress.png"))
+    print("wrote", save(fig, a.out, "lame_stress.png"))
 
 
 if __name__ == "__main__":

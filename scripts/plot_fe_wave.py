@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Wave in a bar (cases/fe_wave): probe velocities versus time, arrival time versus x
 against t_ramp/2 + x/c with c = sqrt(E/rho). Usage: plot_fe_wave.py run.h5 [--out DIR]"""
-import argparse, json, os, re
+from fe_plot_common import case_json, parse_args, save
 import h5py, numpy as np
 import matplotlib
 matplotlib.use("Agg")
@@ -9,13 +9,9 @@ import matplotlib.pyplot as plt
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("h5")
-    ap.add_argument("--out", default=".")
-    a = ap.parse_args()
+    a = parse_args(__doc__)
     with h5py.File(a.h5, "r") as f:
-        t = f["/meta"].attrs["case_text"]
-        c = json.loads(re.sub(r"//[^\n]*", "", t.decode() if isinstance(t, bytes) else t))
+        c = case_json(f)
         time = f["/series/time"][...]
         probes = [p["name"] for p in c["output"]["probes"]]
         v = {p: f[f"/series/{p}_vx"][...] for p in probes}
@@ -44,8 +40,7 @@ def main():
     ax.set_title("Pulse front; dashed: t_ramp/2 + x/sqrt(E/rho)")
     ax.legend()
     fig.tight_layout()
-    os.makedirs(a.out, exist_ok=True)
-    fig.savefig(os.path.join(a.out, "wave_velocity.png"), dpi=120)
+    save(fig, a.out, "wave_velocity.png")
     fig, ax = plt.subplots(figsize=(5, 4))
     xx = np.linspace(0, xs.max(), 50)
     ax.plot(xx, (tr / 2 + xx / cc) * 1e3, "k-", label=r"$t_r/2 + x/\sqrt{E/\rho}$")
@@ -54,7 +49,7 @@ def main():
     ax.set_ylabel("arrival time [ms]")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "wave_arrival.png"), dpi=120)
+    save(fig, a.out, "wave_arrival.png")
     print("wrote wave_velocity.png, wave_arrival.png in", a.out)
 
 
