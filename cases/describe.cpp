@@ -13,7 +13,14 @@ std::string describe_cases(const std::string& what) {
 #ifdef FDEM_WITH_FEM
   if (what == "fem" || what == "all") out += "\n## FE case files\n\n" + describe_fem_case();
 #endif
-  if (out.empty()) throw InputError("fdem describe: unknown kind " + what + " (dem, fem, all)");
+#ifdef FDEM_WITH_SURFACE
+  if (what == "surface" || what == "all")
+    out += "\n## Surface-coupled FE + DEM case files\n\n" + describe_surface_case();
+#endif
+#ifdef FDEM_WITH_FE2
+  if (what == "fe2" || what == "all") out += "\n## FE2 multiscale case files\n\n" + describe_fe2_case();
+#endif
+  if (out.empty()) throw InputError("fdem describe: unknown kind " + what + " (dem, fem, surface, fe2, all)");
   return out;
 }
 

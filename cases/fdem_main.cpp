@@ -21,10 +21,13 @@ const char* kHelp =
     "usage:\n"
     "  fdem run CASE.json [--out DIR] [--threads N] [--restart FILE] [--quiet]\n"
     "      Runs a case file. The kind of run follows from its sections: \"particles\"\n"
-    "      (DEM), \"mesh\" (FE). Output: DIR/run.h5 (+ run.xmf for ParaView).\n"
+    "      (DEM), \"mesh\" (FE), \"coupling\" (FE + DEM surface coupling), \"rve\"\n"
+    "      (FE2 multiscale). Output: DIR/run.h5 (+ run.xmf for ParaView).\n"
     "  fdem bench dem [--particles 10000|100000] [--threads N]   DEM bed benchmark\n"
     "  fdem bench fem [--threads N]                             FE benchmark\n"
-    "  fdem describe [dem|fem|all]   Prints every case-file parameter (markdown)\n"
+    "  fdem bench surface [--threads N]                         FE-DEM surface coupling\n"
+    "  fdem bench fe2 [--threads N]                             FE2 RVE solves\n"
+    "  fdem describe [dem|fem|surface|fe2|all]   Prints every case-file parameter (markdown)\n"
     "  fdem --help | fdem run --help | fdem bench --help\n";
 
 const char* kRunHelp =
@@ -73,6 +76,20 @@ int run(int argc, char** argv) {
     o.out_dir = "out/" + std::filesystem::path(o.case_path).parent_path().filename().string();
   omp_set_num_threads(o.threads);
   fdem::core::install_interrupt_handler();
+  if (root.contains("coupling")) {
+#ifdef FDEM_WITH_SURFACE
+    return fdem::cases::run_surface_case(root, o);
+#else
+    throw fdem::InputError(o.case_path + ": $.coupling: this build has no surface-coupling module");
+#endif
+  }
+  if (root.contains("rve")) {
+#ifdef FDEM_WITH_FE2
+    return fdem::cases::run_fe2_case(root, o);
+#else
+    throw fdem::InputError(o.case_path + ": $.rve: this build has no FE2 module");
+#endif
+  }
   if (root.contains("mesh")) {
 #ifdef FDEM_WITH_FEM
     return fdem::cases::run_fem_case(root, o);
@@ -106,6 +123,12 @@ int main(int argc, char** argv) {
       if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
 #ifdef FDEM_WITH_FEM
       if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
+#endif
+#ifdef FDEM_WITH_SURFACE
+      if (what == "surface") return fdem::cases::bench_surface(argc - 3, argv + 3);
+#endif
+#ifdef FDEM_WITH_FE2
+      if (what == "fe2") return fdem::cases::bench_fe2(argc - 3, argv + 3);
 #endif
       std::fputs("usage: fdem bench dem|fem [options]   (fdem bench dem --help)\n", stdout);
       return what == "--help" ? 0 : 1;

@@ -19,13 +19,19 @@ struct RunOptions {
 // any output is written; a run that fails throws fdem::RunError after closing its output.
 int run_dem_case(const core::Json& root, const RunOptions& opts);
 int run_fem_case(const core::Json& root, const RunOptions& opts);
+int run_surface_case(const core::Json& root, const RunOptions& opts);  // FE + DEM, explicit
+int run_fe2_case(const core::Json& root, const RunOptions& opts);      // FE² multiscale
 
 // `fdem bench dem|fem ...`: argv holds the arguments after the bench name.
 int bench_dem(int argc, char** argv);
 int bench_fem(int argc, char** argv);
+int bench_surface(int argc, char** argv);
+int bench_fe2(int argc, char** argv);
 
 // `fdem describe`: appends the parameter reference of a case kind (markdown).
 std::string describe_dem_case();
 std::string describe_fem_case();
+std::string describe_surface_case();
+std::string describe_fe2_case();
 
 }  // namespace fdem::cases
