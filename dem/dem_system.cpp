@@ -134,6 +134,10 @@ void DemSystem::prepare() {
   ledger_ = EnergyLedger{};
   pairs_ = PairList{};
   rebuild();
+  if (!particles.ext_fx.empty() && (particles.ext_fx.size() != n || particles.ext_fy.size() != n ||
+                                    particles.ext_t.size() != n))
+    throw InputError("external force arrays (particles.ext_*) must have one entry per particle");
+  if (before_forces) before_forces(true);
   compute_forces(false);
   prepared_ = true;
   const EnergyLedger e = energies();
@@ -399,6 +403,10 @@ void DemSystem::gather_and_kick(bool kick) {
   const double* __restrict iI = p.inv_I.data();
   const double* __restrict m = p.m.data();
   const double gx = gravity.x(), gy = gravity.y();
+  const bool has_ext = !p.ext_fx.empty();
+  const double* efx = has_ext ? p.ext_fx.data() : nullptr;
+  const double* efy = has_ext ? p.ext_fy.data() : nullptr;
+  const double* et = has_ext ? p.ext_t.data() : nullptr;
   const double hdt = 0.5 * dt;
   const double alpha = local_damping;
   const std::size_t stride = 3 * nw + 4;
@@ -495,6 +503,11 @@ void DemSystem::gather_and_kick(bool kick) {
       }
       Fx += m[i] * gx;
       Fy += m[i] * gy;
+      if (efx) {
+        Fx += efx[i];
+        Fy += efy[i];
+        T += et[i];
+      }
       double dFx = 0, dFy = 0, dT = 0;
       if (alpha > 0) {  // Cundall: F - alpha |F| sign(v), per component
         funbal_[i] = std::sqrt(Fx * Fx + Fy * Fy);  // fx, fy will hold the damped force
@@ -649,6 +662,7 @@ void DemSystem::advance(std::int64_t nsteps) {
       drift += (cell.h - href_).col(0).norm() + (cell.h - href_).col(1).norm();
     if (drift > skin || rebuild_requested_) rebuild();
     fuse_next_ = k + 1 < nsteps && !rebuild_requested_;
+    if (before_forces) before_forces(false);
     compute_forces(true);
     if (fuse_next_) {
       for (auto& w : walls) w.update_servo();  // what the next step would do first

@@ -7,6 +7,7 @@
 // particles in block order.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "dem/contact_law.hpp"
@@ -66,6 +67,10 @@ class DemSystem {
   double local_damping = 0;   // Cundall's alpha in [0, 1)
   bool track_energy = true;   // dissipation and work integrals (costs a little per step)
   bool reorder = true;        // sort particles by bin at each rebuild (locality)
+  // Called once per force evaluation, after the drift (and any rebuild/reordering) and
+  // before the forces: a coupling sets particles.ext_* here from the new positions and
+  // the half-step velocities. `initial` is true for the evaluation of prepare() (t = 0).
+  std::function<void(bool initial)> before_forces;
 
   // Largest time step the law allows: 2 sqrt(m_min / k_max) / ... see stable_time_step().
   double stable_time_step() const;

@@ -33,6 +33,8 @@ void Particles::permute(const std::vector<std::int32_t>& perm) {
   std::vector<double> s;
   for (auto* a : {&x, &y, &vx, &vy, &theta, &omega, &r, &m, &inv_m, &inv_I, &fx, &fy, &t})
     apply(*a, perm, s);
+  for (auto* a : {&ext_fx, &ext_fy, &ext_t})
+    if (!a->empty()) apply(*a, perm, s);
   std::vector<std::int64_t> si;
   apply(id, perm, si);
 }

@@ -20,6 +20,9 @@ struct Particles {
   std::vector<double> inv_m;     // 1/m
   std::vector<double> inv_I;     // 1/I, I = m r^2 / 2
   std::vector<double> fx, fy, t; // force and torque of the last evaluation
+  // External force and torque on each disk, added at every force evaluation (set by a
+  // coupling, e.g. the FE-edge contacts of coupling/surface_coupling). Empty: none.
+  std::vector<double> ext_fx, ext_fy, ext_t;
   std::vector<std::int64_t> id;  // user's id, stable under reordering
 
   std::size_t size() const { return x.size(); }
