@@ -19,7 +19,7 @@ struct ImpactResult {
   double e = 0, duration = 0, e_exact = 0, duration_exact = 0, max_balance = 0, energy = 0;
 };
 
-ImpactResult bar_impact(double zeta_target, int nx_per_metre) {
+ImpactResult bar_impact(double zeta_target, int nx_per_metre, int substeps = 1) {
   const double E = 1e8, rho = 1000, h = 0.1, L = 1.5, kn = 1e7, r = 0.05, v0 = 1.0;
   const double c = std::sqrt(E / rho), Z = rho * c * h;
   const double m = std::pow(2 * Z * zeta_target, 2) / kn;  // zeta = sqrt(m kn) / (2 Z)
@@ -35,7 +35,7 @@ ImpactResult bar_impact(double zeta_target, int nx_per_metre) {
   b.rho = rho;
   dem::ContactParams law;
   law.kn = kn;
-  pb.build(b, "left", law);
+  pb.build(b, "left", law, substeps);
   pb.coupling->prepare();
   ImpactResult res;
   const double w0 = std::sqrt(kn / m), zeta = std::sqrt(m * kn) / (2 * Z);
@@ -75,6 +75,15 @@ TEST(SurfaceImpact, DiskOnBarEndReboundsLikeSpringInSeriesWithBarImpedance) {
 TEST(SurfaceImpact, ReboundConvergesWithBarMeshRefinement) {
   const ImpactResult coarse = bar_impact(0.3, 50), fine = bar_impact(0.3, 200);
   EXPECT_LT(std::abs(fine.e - fine.e_exact), std::abs(coarse.e - coarse.e_exact) + 1e-4);
+}
+
+// DEM sub-cycling: four disk steps per FE step give the same rebound (the FE receives the
+// mean of the substep forces, the impulse the disk received).
+TEST(SurfaceImpact, DiskOnBarEndReboundsTheSameWithDemSubcycling) {
+  const ImpactResult r = bar_impact(0.3, 200, 4);
+  EXPECT_NEAR(r.e, r.e_exact, 0.015 * r.e_exact);
+  EXPECT_NEAR(r.duration, r.duration_exact, 0.015 * r.duration_exact);
+  EXPECT_LT(r.max_balance, 1e-3 * r.energy);
 }
 
 }  // namespace
