@@ -1,6 +1,6 @@
 # Case runners and benchmarks as a library (the tests drive them too), and the `fdem`
 # program on top.
-add_library(fdem_cases dem_case.cpp bench_dem.cpp describe.cpp)
+add_library(fdem_cases dem_case.cpp dem_sections.cpp bench_dem.cpp describe.cpp)
 target_link_libraries(fdem_cases PUBLIC fdem_dem)
 target_compile_definitions(fdem_cases PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem_case.cpp AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_fem.cpp)

@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 
+#include "cases/dem_sections.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -27,92 +28,6 @@ using core::Section;
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------- case-file sections
-
-struct ParticlesSection {
-  std::string source;  // lattice | file | list
-  dem::LatticeSpec lattice;
-  std::string file;
-  std::vector<std::vector<double>> list;
-  double density = 2500;
-};
-
-ParticlesSection read_particles(Section s, const std::string& case_dir) {
-  ParticlesSection out;
-  out.source = s.choice("source", {"lattice", "file", "list"}, std::nullopt,
-                        "where the disks come from: a jittered lattice, a packing file, a list");
-  out.density = s.real("density", 2500.0, Range::positive(), "kg/m^3",
-                       "solid density (mass per unit thickness = rho pi r^2)");
-  if (out.source == "lattice" || s.describing()) {
-    auto l = s.child("lattice", !s.describing(), "lattice generator (source = lattice)");
-    out.lattice.nx = static_cast<int>(l.integer("nx", std::nullopt, Range::closed(1, 1e5), "disks per row"));
-    out.lattice.ny = static_cast<int>(l.integer("ny", std::nullopt, Range::closed(1, 1e5), "disks per column"));
-    out.lattice.radius_min = l.real("radius_min", std::nullopt, Range::positive(), "m", "smallest radius");
-    out.lattice.radius_max = l.real("radius_max", std::nullopt, Range::positive(), "m",
-                                    "largest radius (diameters uniform in [2 r_min, 2 r_max])");
-    if (!s.describing() && out.lattice.radius_max < out.lattice.radius_min)
-      l.fail("radius_max", "must be >= radius_min");
-    out.lattice.gap = l.real("gap", 0.1, Range::non_negative(), "", "gap between the largest disks, relative to their diameter");
-    out.lattice.jitter = l.real("jitter", 0.5, Range::closed(0, 1), "", "random offset, fraction of the free room");
-    out.lattice.origin = l.vec2("origin", Vec2::Zero(), Range::any(), "m", "lower-left corner of the lattice");
-    out.lattice.seed = static_cast<std::uint64_t>(l.integer("seed", 1, Range::at_least(0), "random seed (runs are reproducible)"));
-    out.lattice.density = out.density;
-    l.finish();
-  }
-  if (out.source == "file" || s.describing()) {
-    out.file = s.text("file", s.describing() ? std::optional<std::string>("") : std::nullopt,
-                      "packing HDF5 file saved by a stage's save_packing (relative to the case file)");
-    if (!out.file.empty() && fs::path(out.file).is_relative()) out.file = (fs::path(case_dir) / out.file).string();
-    if (!s.describing() && !fs::exists(out.file)) s.fail("file", "file not found: " + out.file);
-  }
-  if (out.source == "list" || s.describing()) {
-    if (s.describing()) {
-      s.real_list("list", 3, Range::any(), "m", "disks as [x, y, r] or [x, y, r, vx, vy, omega] (source = list)");
-    } else {
-      const core::Json* l = s.raw("list");
-      if (!l || !l->is_array() || l->empty())
-        s.fail("list", "expected a non-empty array of [x, y, r] or [x, y, r, vx, vy, omega] arrays");
-      for (std::size_t k = 0; k < l->size(); ++k) {
-        const auto& e = (*l)[k];
-        const std::string key = "list[" + std::to_string(k) + "]";
-        if (!e.is_array() || (e.size() != 3 && e.size() != 6))
-          s.fail(key, "expected [x, y, r] or [x, y, r, vx, vy, omega]");
-        std::vector<double> row;
-        for (const auto& v : e) {
-          if (!v.is_number()) s.fail(key, "entries must be numbers");
-          row.push_back(v.get<double>());
-        }
-        if (!(row[2] > 0)) s.fail(key, "radius " + core::fmt(row[2]) + " is outside the allowed range (0, inf) m");
-        out.list.push_back(row);
-      }
-    }
-  }
-  s.finish();
-  return out;
-}
-
-dem::ContactParams read_contact(Section s) {
-  dem::ContactParams p;
-  p.kn = s.real("kn", std::nullopt, Range::positive(), "N/m", "normal stiffness (per unit thickness)");
-  p.kt = s.real("kt", 0.5 * p.kn, Range::non_negative(), "N/m", "tangential stiffness", "kn / 2");
-  p.mu = s.real("mu", 0.5, Range::non_negative(), "", "Coulomb friction coefficient");
-  const auto d = s.choice("damping", {"none", "restitution", "mass_proportional"}, "none",
-                          "viscous contact damping model");
-  p.damping = d == "restitution" ? dem::Damping::Restitution
-              : d == "mass_proportional" ? dem::Damping::MassProportional : dem::Damping::None;
-  p.restitution = s.real("restitution", 1.0, Range{0.0, 1.0, true, false}, "",
-                         "restitution coefficient e (damping = restitution): zeta = -ln e / sqrt(pi^2 + ln^2 e)");
-  p.gamma_n = s.real("gamma_n", 0.0, Range::non_negative(), "1/s", "c_n = m_eff gamma_n (damping = mass_proportional)");
-  p.gamma_t = s.real("gamma_t", 0.0, Range::non_negative(), "1/s", "c_t = m_eff gamma_t (damping = mass_proportional)");
-  p.no_tension = s.boolean("no_tension", true, "clip the normal force of unbonded contacts at zero");
-  p.kr = s.real("kr", 0.0, Range::non_negative(), "N m/rad", "rolling stiffness (0: no rolling resistance)");
-  p.mu_r = s.real("mu_r", 0.0, Range::non_negative(), "", "rolling friction: |m_r| <= mu_r r_eff |f_n|");
-  p.bond_normal_strength = s.real("bond_normal_strength", 0.0, Range::non_negative(), "N/m",
-                                  "bond tensile strength b_n (force per unit thickness)");
-  p.bond_shear_strength = s.real("bond_shear_strength", 0.0, Range::non_negative(), "N/m",
-                                 "bond shear strength b_t: |f_t| <= b_t + mu max(f_n, 0)");
-  s.finish();
-  return p;
-}
 
 dem::Wall read_wall(Section s) {
   dem::Wall w;
@@ -322,27 +237,14 @@ dem::DemSystem build_system(const DemCase& c, const RunOptions& opts,
                             std::vector<dem::PairHistoryRecord>& history) {
   dem::DemSystem s;
   s.boundary = c.boundary;
-  double lattice_w = 0, lattice_h = 0;
-  if (c.particles.source == "lattice") {
-    const double sp = dem::generate_lattice(s.particles, c.particles.lattice);
-    lattice_w = sp * c.particles.lattice.nx;
-    lattice_h = sp * c.particles.lattice.ny;
-  } else if (c.particles.source == "file") {
-    auto lp = dem::load_packing(c.particles.file);
-    s.particles = std::move(lp.particles);
-    history = std::move(lp.history);
-    if (lp.boundary == dem::Boundary::Periodic && !c.cell) s.cell.set_h(lp.cell);
-    if (lp.boundary == dem::Boundary::PeriodicX && !c.width) s.cell.h(0, 0) = lp.cell(0, 0);
-    if (c.boundary != lp.boundary && !c.cell && !c.width)
+  BuiltParticles built = build_particles(c.particles, s.particles);
+  const double lattice_w = built.lattice_width, lattice_h = built.lattice_height;
+  if (built.from_file) {
+    history = std::move(built.history);
+    if (built.file_boundary == dem::Boundary::Periodic && !c.cell) s.cell.set_h(built.file_cell);
+    if (built.file_boundary == dem::Boundary::PeriodicX && !c.width) s.cell.h(0, 0) = built.file_cell(0, 0);
+    if (c.boundary != built.file_boundary && !c.cell && !c.width)
       throw InputError(opts.case_path + ": $.boundary.kind: differs from the packing file's boundary; give the cell or width");
-  } else {
-    std::int64_t id = 1;
-    for (const auto& row : c.particles.list) {
-      const double r = row[2];
-      const Vec2 v = row.size() == 6 ? Vec2(row[3], row[4]) : Vec2::Zero();
-      s.particles.add(id++, Vec2(row[0], row[1]), r, dem::disk_mass(c.particles.density, r), v,
-                      row.size() == 6 ? row[5] : 0.0);
-    }
   }
   if (c.boundary == dem::Boundary::Periodic) {
     if (c.cell) s.cell.set_h(*c.cell);
