@@ -75,7 +75,6 @@ SurfaceCoupling::SurfaceCoupling(dem::DemSystem& dem, fem::ExplicitSolver& fe,
   if (!(p.kn > 0)) throw InputError("disk-edge contact: kn must be > 0");
   if (!(p.kt >= 0) || !(p.mu >= 0)) throw InputError("disk-edge contact: kt and mu must be >= 0");
   if (!(dem_.skin > 0)) throw InputError("surface coupling needs a DEM neighbour skin > 0");
-  dem_.dt = fe_.dt() / opt_.substeps;
   const int nn = fe_.model().n_nodes();
   node_slot_.assign(nn, -1);
   for (std::size_t k = 0; k < edges_.nodes.size(); ++k) node_slot_[edges_.nodes[k]] = static_cast<int>(k);
@@ -88,6 +87,13 @@ SurfaceCoupling::SurfaceCoupling(dem::DemSystem& dem, fem::ExplicitSolver& fe,
   dem_.particles.ext_fy.assign(n, 0.0);
   dem_.particles.ext_t.assign(n, 0.0);
   dem_.before_forces = [this](bool initial) { before_dem_forces(initial); };
+  if (opt_.dt == 0) {
+    if (!(opt_.safety > 0 && opt_.safety <= 1)) throw InputError("coupling safety factor must be in (0, 1]");
+    fe_.set_time_step(opt_.safety * std::min(fe_dt_limit(), opt_.substeps * dem_dt_limit()));
+  } else if (opt_.dt > 0) {
+    fe_.set_time_step(opt_.dt);
+  }
+  dem_.dt = fe_.dt() / opt_.substeps;
 }
 
 SurfaceCoupling::~SurfaceCoupling() { dem_.before_forces = nullptr; }
@@ -277,7 +283,11 @@ void SurfaceCoupling::narrow_phase(double dt) {
       k.delta = c.delta;
       k.vn = dv.dot(c.n);
       k.vt = dv.dot(t);
-      k.wrel = P.omega[i];
+      // Rolling: spin relative to the edge's own rotation rate (chord a -> b).
+      const Vec2 ab = x_nodes_[node_slot_[ed[1]]] - x_nodes_[node_slot_[ed[0]]];
+      const double w_edge =
+          cross(ab, v_nodes_[node_slot_[ed[1]]] - v_nodes_[node_slot_[ed[0]]]) / ab.squaredNorm();
+      k.wrel = P.omega[i] - w_edge;
       k.m_eff = P.m[i];
       k.r_eff = P.r[i];
       // Full-step velocities for the dissipation integrals (see ContactKinematics).
@@ -286,7 +296,7 @@ void SurfaceCoupling::narrow_phase(double dt) {
       const Vec2 dvf = vf + wf * Vec2(-lever.y(), lever.x()) - ve;
       k.vn_full = dvf.dot(c.n);
       k.vt_full = dvf.dot(t);
-      k.wrel_full = wf;
+      k.wrel_full = wf - w_edge;
       const dem::ContactForce f = law_.force<true>(k, c.state, dt);
       c.fn = f.fn;
       c.ft = f.ft;

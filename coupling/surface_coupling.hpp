@@ -38,6 +38,10 @@ namespace fdem::coupling {
 struct SurfaceCouplingOptions {
   dem::ContactParams law;  // disk-edge contact law
   int substeps = 1;        // DEM steps per FE step (DEM dt = FE dt / substeps)
+  // FE step: < 0 keeps the FE solver's, 0 takes safety x the smallest stable limit
+  // (fe_dt_limit(), substeps x dem_dt_limit()), > 0 this value (checked by prepare()).
+  double dt = -1;
+  double safety = 0.9;
 };
 
 // Energies of the coupled system (J per unit thickness). With every term tracked,

@@ -46,6 +46,18 @@ ExplicitSolver::ExplicitSolver(const FeModel& model, const Loads& loads, Explici
   trial_ = conv_;
 }
 
+void ExplicitSolver::set_time_step(double dt) {
+  if (started_) throw InputError("the explicit time step can only change before the first step");
+  if (!(dt > 0)) throw InputError("explicit time step must be > 0");
+  if (opt_.check_dt && dt > dt_crit_) {
+    std::ostringstream s;
+    s << "explicit time step dt=" << dt << " s exceeds the stable limit " << dt_crit_
+      << " s of this mesh and material; use dt <= " << dt_crit_;
+    throw InputError(s.str());
+  }
+  dt_ = dt;
+}
+
 void ExplicitSolver::set_velocity(std::span<const double> v) {
   std::copy(v.begin(), v.end(), vh_.begin());
 }

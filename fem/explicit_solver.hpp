@@ -56,6 +56,9 @@ class ExplicitSolver {
   void advance();     // velocity to n+1/2, displacement to n+1, time to t_{n+1}
   void accelerate();  // forces and accelerations at t_{n+1}, energies
 
+  // Changes the time step before the first step (a coupling that knows a smaller limit);
+  // refused (InputError) above the stable limit when options.check_dt, or once started.
+  void set_time_step(double dt);
   // Initial velocity (before the first step).
   void set_velocity(std::span<const double> v);
   std::span<const double> displacement() const { return u_; }

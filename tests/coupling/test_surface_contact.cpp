@@ -135,7 +135,9 @@ void slide_across_nodes(fem::ElementType type) {
   pb.coupling->prepare();
   const double t_stick = v0 / (3 * mu * g);
   const double W = m * g;
-  double max_fn_dev = 0, max_slip_dev = 0, max_jump = 0, fn_prev = W;
+  double max_fn_dev = 0, max_slip_dev = 0, max_jump = 0, fn_prev = W, ft_prev = 0;
+  double ft_jump_at_nodes = 0, ft_jump_elsewhere = 0;
+  int edge_prev = -1, crossings = 0;
   std::size_t max_contacts = 0;
   // Rolling: mean speeds over the last 0.1 s (the undamped tangential spring keeps a small
   // oscillation of v and omega about pure rolling after the stick).
@@ -150,6 +152,16 @@ void slide_across_nodes(fem::ElementType type) {
     max_fn_dev = std::max(max_fn_dev, std::abs(c[0].fn - W));
     max_jump = std::max(max_jump, std::abs(c[0].fn - fn_prev));
     fn_prev = c[0].fn;
+    // After the stick the tangential spring oscillates a little (undamped) and carries on
+    // across the nodes: the change of f_t over a step where the contact moves to the next
+    // edge is no larger than over the other steps (a lost history would drop f_t to 0).
+    if (pb.coupling->time() > 1.2 * t_stick) {
+      double& jump = c[0].edge != edge_prev ? ft_jump_at_nodes : ft_jump_elsewhere;
+      jump = std::max(jump, std::abs(c[0].ft - ft_prev));
+      crossings += c[0].edge != edge_prev;
+    }
+    ft_prev = c[0].ft;
+    edge_prev = c[0].edge;
     if (pb.coupling->time() < 0.9 * t_stick)
       max_slip_dev = std::max(max_slip_dev, std::abs(std::abs(c[0].ft) - mu * c[0].fn));
     if (pb.coupling->time() > 0.2) {
@@ -161,6 +173,9 @@ void slide_across_nodes(fem::ElementType type) {
   EXPECT_GT(P.x[0], 0.05 + 0.3 * 2 * v0 / 3) << "the disk must cross many nodes";
   EXPECT_LT(max_fn_dev, 1e-6 * W);
   EXPECT_LT(max_jump, 1e-6 * W);
+  EXPECT_GE(crossings, 5);
+  EXPECT_LE(ft_jump_at_nodes, 1.05 * ft_jump_elsewhere);
+  EXPECT_LT(ft_jump_elsewhere, 0.05 * mu * W);
   EXPECT_LT(max_slip_dev, 1e-9 * W);
   mean_v /= n_mean;
   mean_wr /= n_mean;
@@ -176,6 +191,86 @@ TEST(SurfaceSliding, DiskSlidesAcrossQ4EdgeNodesWithoutForceJumpAndWithCoulombFr
 }
 TEST(SurfaceSliding, DiskSlidesAcrossQ8ThreeNodeEdgesWithoutForceJumpAndWithCoulombFriction) {
   slide_across_nodes(fem::ElementType::Q8);
+}
+
+// A disk on a convex corner of the FE body touches the corner node of two edges: one
+// contact, along the line from the node to the centre, f_n = k_n delta.
+TEST(SurfaceCorner, DiskOnConvexCornerNodeGetsOneContactAlongTheBisector) {
+  const double r = 0.01, kn = 1e6, delta = 1e-4;
+  const double s = (r - delta) / std::sqrt(2.0);
+  Problem pb;
+  pb.dem.particles.add(0, Vec2(1 + s, 0.2 + s), r, 1.0);
+  Block b;
+  b.fix_all = true;
+  dem::ContactParams law;
+  law.kn = kn;
+  law.kt = kn;
+  law.mu = 0.5;
+  pb.build(b, "", law);  // all free edges: the corner node is shared by two of them
+  pb.coupling->prepare();
+  for (int n = 0; n < 3; ++n) {
+    const auto c = pb.coupling->contacts();
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_NEAR(c[0].normal.x(), std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(c[0].normal.y(), std::sqrt(0.5), 1e-9);
+    if (n == 0) {
+      EXPECT_NEAR(c[0].fn, kn * delta, 1e-6 * kn * delta);
+    }
+    pb.coupling->step();
+  }
+}
+
+// Rolling resistance on an edge: a disk rolling without slip against the moment
+// mu_r r f_n decelerates at (m + I / r^2) a = -mu_r f_n, a = -(2/3) mu_r g.
+TEST(SurfaceRolling, RollingResistanceOnEdgesDeceleratesARollingDiskAtTwoThirdsMuRG) {
+  const double r = 0.01, m = 2500 * kPi * r * r, g = 9.81, kn = 1e6, mu_r = 0.05, v0 = 0.5;
+  Problem pb;
+  const double d = r - m * g / kn;
+  pb.dem.particles.add(0, Vec2(0.0501, 0.2 + d), r, m, Vec2(v0, 0), -v0 / d);
+  Block b;
+  b.lx = 0.6;
+  b.nx = 30;
+  b.ny = 1;
+  b.fix_all = true;
+  b.gravity = {0, -g};
+  dem::ContactParams law;
+  law.kn = kn;
+  law.kt = kn;
+  law.mu = 0.5;
+  law.kr = 0.1 * kn * r * r;
+  law.mu_r = mu_r;
+  law.damping = dem::Damping::Restitution;
+  law.restitution = 0.5;
+  pb.build(b, "top", law, 1, 1.5e-5);
+  pb.coupling->prepare();
+  double v1 = 0, t1 = 0;
+  while (pb.coupling->time() < 0.15) {
+    pb.coupling->step();
+    if (v1 == 0 && pb.coupling->time() >= 0.05) {
+      v1 = pb.dem.particles.vx[0];
+      t1 = pb.coupling->time();
+    }
+  }
+  const double a = (pb.dem.particles.vx[0] - v1) / (pb.coupling->time() - t1);
+  EXPECT_NEAR(a, -2.0 / 3.0 * mu_r * g, 0.02 * 2.0 / 3.0 * mu_r * g);
+}
+
+// The coupling picks the FE step itself (options.dt = 0): safety x the smallest limit.
+TEST(SurfaceTimeStep, AutomaticStepIsBelowTheFeAndDemLimits) {
+  Problem pb;
+  pb.dem.particles.add(0, Vec2(0.5, 0.25), 0.01, 0.05);
+  dem::ContactParams law;
+  law.kn = 1e7;
+  Block b;
+  pb.build(b, "", law, 1);
+  SurfaceCouplingOptions o;
+  o.law = law;
+  o.dt = 0;
+  pb.coupling.reset();
+  pb.coupling = std::make_unique<SurfaceCoupling>(pb.dem, *pb.fe, make_interface(pb.model->mesh(), "", "t"), o);
+  const double lim = std::min(pb.coupling->fe_dt_limit(), pb.coupling->dem_dt_limit());
+  EXPECT_NEAR(pb.fe->dt(), 0.9 * lim, 1e-12 * lim);
+  EXPECT_NO_THROW(pb.coupling->prepare());
 }
 
 // A disk bonded to a rigid FE surface, pulled away (or sideways) at constant speed: the

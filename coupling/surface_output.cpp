@@ -1,0 +1,194 @@
+#include "coupling/surface_output.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <numeric>
+
+#include "core/run_meta.hpp"
+#include "fem/fe_output.hpp"
+
+namespace fdem::coupling {
+
+SurfaceOutput::SurfaceOutput(const std::string& dir, const fem::FeModel& model,
+                             const std::string& case_path, const std::string& case_text, int threads)
+    : model_(&model),
+      h5_((std::filesystem::create_directories(dir), dir + "/run.h5"), core::H5File::Mode::Create),
+      xmf_(dir + "/run.xmf") {
+  core::write_run_meta(h5_, "surface", case_path, case_text, threads);
+  const fem::Mesh& m = model.mesh();
+  std::vector<double> x(2 * m.nodes.size());
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) { x[2 * n] = m.nodes[n][0]; x[2 * n + 1] = m.nodes[n][1]; }
+  h5_.write("/mesh/nodes", x, {m.nodes.size(), 2});
+  std::vector<std::int64_t> c(m.connectivity.begin(), m.connectivity.end());
+  h5_.write("/mesh/connectivity", c,
+            {static_cast<std::uint64_t>(m.n_elements()), static_cast<std::uint64_t>(m.npe())});
+  h5_.attribute("/mesh", "element_type", fem::element_name(m.type));
+  for (const auto& [name, s] : m.node_sets) {
+    std::vector<std::int64_t> v(s.begin(), s.end());
+    h5_.write("/mesh/node_sets/" + name, v, {v.size()});
+  }
+  h5_.flush();
+}
+
+core::XdmfGrid SurfaceOutput::write_mesh_fields(const std::string& g, const fem::ExplicitSolver& fe) {
+  const fem::FeModel& m = *model_;
+  const auto nn = static_cast<std::uint64_t>(m.n_nodes());
+  const auto ne = static_cast<std::uint64_t>(m.n_elements());
+  const auto ng = static_cast<std::uint64_t>(m.ngp());
+  const auto u = fe.displacement();
+  const auto v = fe.velocity();
+  std::vector<double> x(2 * nn);
+  for (std::uint64_t n = 0; n < nn; ++n)
+    for (int k = 0; k < 2; ++k) x[2 * n + k] = m.mesh().nodes[n][k] + u[2 * n + k];
+  h5_.write(g + "/position", x, {nn, 2});
+  h5_.write(g + "/displacement", u, {nn, 2});
+  h5_.write(g + "/velocity", v, {nn, 2});
+  // Element averages (weights w det J of the Gauss points), as fem::FeOutput.
+  const auto st = fe.states();
+  const char* names[4] = {"sxx", "syy", "sxy", "von_mises"};
+  std::vector<std::vector<double>> cell(4, std::vector<double>(ne, 0.0));
+  for (std::uint64_t el = 0; el < ne; ++el) {
+    double w = 0;
+    for (std::uint64_t q = 0; q < ng; ++q) {
+      const auto& s = st[el * ng + q].stress;
+      const double wq = m.wdet(static_cast<int>(el), static_cast<int>(q));
+      w += wq;
+      for (int c = 0; c < 3; ++c) cell[c][el] += wq * s[c];
+      cell[3][el] += wq * fem::von_mises(s);
+    }
+    for (auto& c : cell) c[el] /= w;
+  }
+  core::XdmfGrid grid;
+  grid.name = "mesh";
+  grid.topology = fem::xdmf_topology(m.mesh().type);
+  grid.n_cells = ne;
+  grid.nodes_per_cell = m.npe();
+  grid.topology_dataset = "/mesh/connectivity";
+  grid.geometry_dataset = g + "/position";
+  grid.n_points = nn;
+  grid.attributes.push_back({"displacement", "Node", "Vector", g + "/displacement", {nn, 2}});
+  grid.attributes.push_back({"velocity", "Node", "Vector", g + "/velocity", {nn, 2}});
+  for (int c = 0; c < 4; ++c) {
+    h5_.write(g + "/cell/" + names[c], cell[c], {ne});
+    grid.attributes.push_back({names[c], "Cell", "Scalar", g + "/cell/" + names[c], {ne}});
+  }
+  return grid;
+}
+
+std::vector<core::XdmfGrid> SurfaceOutput::write_disks(int k, const dem::DemSystem& dem,
+                                                       const SurfaceCoupling& coupling) {
+  std::vector<core::XdmfGrid> grids;
+  const std::string g = "/particles/" + std::to_string(k);
+  const auto& p = dem.particles;
+  const std::size_t n = p.size();
+  // Id order, so that point k is the same disk at every output (as dem::DemWriter).
+  std::vector<std::int32_t> order(n), rank(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.id[a] < p.id[b]; });
+  for (std::size_t a = 0; a < n; ++a) rank[order[a]] = static_cast<std::int32_t>(a);
+  std::vector<double> pos(2 * n), vel(2 * n), rad(n), spin(n);
+  std::vector<std::int64_t> id(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto i = order[a];
+    pos[2 * a] = p.x[i];
+    pos[2 * a + 1] = p.y[i];
+    vel[2 * a] = p.vx[i];
+    vel[2 * a + 1] = p.vy[i];
+    rad[a] = p.r[i];
+    spin[a] = p.omega[i];
+    id[a] = p.id[i];
+  }
+  h5_.write(g + "/position", pos, {n, 2});
+  h5_.write(g + "/velocity", vel, {n, 2});
+  h5_.write(g + "/radius", rad, {n});
+  h5_.write(g + "/spin", spin, {n});
+  h5_.write(g + "/id", id, {n});
+  h5_.attribute(g, "time", dem.time());
+  core::XdmfGrid pg;
+  pg.name = "particles";
+  pg.topology = "Polyvertex";
+  pg.n_cells = n;
+  pg.geometry_dataset = g + "/position";
+  pg.n_points = n;
+  pg.attributes = {{"radius", "Node", "Scalar", g + "/radius", {n}},
+                   {"velocity", "Node", "Vector", g + "/velocity", {n, 2}},
+                   {"spin", "Node", "Scalar", g + "/spin", {n}},
+                   {"id", "Node", "Scalar", g + "/id", {n}, "Int", 8}};
+  grids.push_back(pg);
+
+  const auto c = dem.contacts();
+  const std::size_t m = c.size();
+  const std::string cg = "/contacts/" + std::to_string(k);
+  std::vector<std::int64_t> pairs(2 * m);
+  std::vector<double> fn(m);
+  std::vector<std::uint8_t> bonded(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    pairs[2 * q] = rank[c[q].i];
+    pairs[2 * q + 1] = rank[c[q].j];
+    fn[q] = c[q].fn;
+    bonded[q] = c[q].bonded;
+  }
+  h5_.write(cg + "/pairs", pairs, {m, 2});
+  h5_.write(cg + "/normal_force", fn, {m});
+  h5_.write(cg + "/bonded", bonded, {m});
+  if (m > 0) {
+    core::XdmfGrid cgd;
+    cgd.name = "contacts";
+    cgd.topology = "Polyline";
+    cgd.n_cells = m;
+    cgd.nodes_per_cell = 2;
+    cgd.topology_dataset = cg + "/pairs";
+    cgd.geometry_dataset = g + "/position";
+    cgd.n_points = n;
+    cgd.attributes = {{"normal_force", "Cell", "Scalar", cg + "/normal_force", {m}},
+                      {"bonded", "Cell", "Scalar", cg + "/bonded", {m}, "UChar", 1}};
+    grids.push_back(cgd);
+  }
+
+  const auto ec = coupling.contacts();
+  const std::size_t me = ec.size();
+  const std::string ig = "/interface/" + std::to_string(k);
+  std::vector<double> pt(2 * me), efn(me);
+  std::vector<std::int64_t> disk(me);
+  std::vector<std::uint8_t> ebonded(me);
+  for (std::size_t q = 0; q < me; ++q) {
+    pt[2 * q] = ec[q].point.x();
+    pt[2 * q + 1] = ec[q].point.y();
+    efn[q] = ec[q].fn;
+    disk[q] = rank[ec[q].disk];
+    ebonded[q] = ec[q].bonded;
+  }
+  h5_.write(ig + "/point", pt, {me, 2});
+  h5_.write(ig + "/normal_force", efn, {me});
+  h5_.write(ig + "/disk", disk, {me});
+  h5_.write(ig + "/bonded", ebonded, {me});
+  if (me > 0) {
+    core::XdmfGrid eg;
+    eg.name = "interface_contacts";
+    eg.topology = "Polyvertex";
+    eg.n_cells = me;
+    eg.geometry_dataset = ig + "/point";
+    eg.n_points = me;
+    eg.attributes = {{"normal_force", "Node", "Scalar", ig + "/normal_force", {me}},
+                     {"bonded", "Node", "Scalar", ig + "/bonded", {me}, "UChar", 1}};
+    grids.push_back(eg);
+  }
+  return grids;
+}
+
+void SurfaceOutput::snapshot(const fem::ExplicitSolver& fe, const dem::DemSystem& dem,
+                             const SurfaceCoupling& coupling) {
+  const int k = static_cast<int>(steps_.size());
+  const std::string g = "/fields/" + std::to_string(k);
+  core::XdmfStep step;
+  step.time = fe.time();
+  step.grids.push_back(write_mesh_fields(g, fe));
+  h5_.attribute(g, "time", fe.time());
+  h5_.attribute(g, "step", static_cast<std::int64_t>(coupling.steps()));
+  for (auto& grid : write_disks(k, dem, coupling)) step.grids.push_back(std::move(grid));
+  steps_.push_back(std::move(step));
+  h5_.flush();
+  core::write_xdmf(xmf_, "run.h5", steps_);
+}
+
+}  // namespace fdem::coupling
