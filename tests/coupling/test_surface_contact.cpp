@@ -54,6 +54,37 @@ TEST(SurfaceMomentum, FreeFloatingBlockHitByDisksConservesLinearMomentumToRoundO
   EXPECT_GT(pb.fe_momentum().norm(), 0.05 * scale);
 }
 
+// The force on a disk and its reaction on the edge nodes act at the same point (the edge
+// point; N_a-weighted nodal forces have the moment of their resultant at sum N_a x_a), so
+// the interface adds no moment: sum x_a x f_a + sum (x_d x F_d + T_d) = 0 at every step.
+TEST(SurfaceMomentum, InterfaceForcesAndTheirNodalReactionsHaveNoNetMoment) {
+  Problem pb;
+  double scale = 0;
+  hit_free_block(0.5, 4e-4, pb, scale);
+  const auto& X = pb.model->mesh().nodes;
+  const auto& P = pb.dem.particles;
+  double worst = 0, typical = 0;
+  for (int n = 0; n < 400; ++n) {
+    pb.coupling->step();
+    const auto f = pb.coupling->interface_force();
+    const auto u = pb.fe->displacement();
+    double moment = 0, size = 0;
+    for (std::size_t a = 0; a < X.size(); ++a) {
+      const Vec2 x = X[a] + Vec2(u[2 * a], u[2 * a + 1]), fa(f[2 * a], f[2 * a + 1]);
+      moment += x.x() * fa.y() - x.y() * fa.x();
+      size += x.norm() * fa.norm();
+    }
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      moment += P.x[i] * P.ext_fy[i] - P.y[i] * P.ext_fx[i] + P.ext_t[i];
+      size += std::hypot(P.x[i], P.y[i]) * std::hypot(P.ext_fx[i], P.ext_fy[i]);
+    }
+    worst = std::max(worst, std::abs(moment));
+    typical = std::max(typical, size);
+  }
+  EXPECT_GT(typical, 0);
+  EXPECT_LT(worst, 1e-12 * typical);
+}
+
 TEST(SurfaceMomentum, UndampedFrictionlessImpactKeepsTheCoupledEnergyBalance) {
   Problem pb;
   double scale = 0;
