@@ -1,0 +1,353 @@
+// `fdem run` for surface-coupled FE + DEM case files (DESIGN.md §4, §10): an FE region
+// (mesh, materials, boundary: cases/fe_sections.hpp), a DEM region (particles, contact:
+// cases/dem_sections.hpp) and the "coupling" between them (interface edges, disk-edge
+// contact law, DEM sub-steps, bonds made at the start), advanced by one explicit loop
+// (coupling::SurfaceCoupling). Every key is declared once through core::Section, so the
+// same code reads a case, checks it and prints the reference (`fdem describe surface`).
+// Output: one run.h5 + run.xmf with the mesh fields and the disks (coupling::SurfaceOutput).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "cases/dem_sections.hpp"
+#include "cases/fe_sections.hpp"
+#include "cases/run_options.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/interrupt.hpp"
+#include "core/progress.hpp"
+#include "coupling/surface_coupling.hpp"
+#include "coupling/surface_output.hpp"
+#include "fem/explicit_solver.hpp"
+
+namespace fdem::cases {
+namespace {
+namespace fs = std::filesystem;
+using core::Range;
+using core::Section;
+
+struct ProbeSpec { std::string name, set, where; };
+
+struct SurfaceCase {
+  std::string title;
+  MeshSpec mesh;
+  std::vector<MaterialSpec> materials;
+  std::vector<BoundarySpec> boundary;
+  std::string plane = "strain";
+  Vec2 gravity{0, 0};
+  double dt = 0, safety = 0.9, rayleigh_alpha = 0, rayleigh_beta = 0;
+  ParticlesSection particles;
+  dem::ContactParams contact;  // disk-disk
+  std::optional<double> skin;
+  double local_damping = 0;
+  bool bond = false;
+  double bond_gap = 0.01;
+  std::string interface_set;   // empty: every free edge
+  dem::ContactParams edge_law;  // disk-edge
+  int substeps = 1;
+  bool bond_interface = false;
+  double bond_interface_gap = 0.01;
+  double t_end = 0;
+  std::int64_t every = 100, series_every = 10;
+  double blowup_fraction = 0.25;
+  std::vector<ProbeSpec> probes;
+};
+
+bool has_bond_strengths(const dem::ContactParams& p) {
+  return p.bond_normal_strength > 0 && p.bond_shear_strength > 0;
+}
+
+SurfaceCase read_case(Section& root, const std::string& case_dir) {
+  SurfaceCase c;
+  c.title = root.text("title", "", "one-line description of the case");
+  root.text("description", "", "free text");
+  // FE region.
+  c.mesh = read_mesh_section(root);
+  c.materials = read_materials_section(root);
+  c.boundary = read_boundary_section(root);
+  c.plane = root.choice("plane", {"strain", "stress"}, "strain", "FE region: plane strain or plane stress");
+  c.gravity = root.vec2("gravity", Vec2(0, 0), Range::any(), "m/s^2",
+                        "gravity acceleration on the FE region and on the disks");
+  {
+    Section s = root.child("explicit", false, "the explicit time step (FE step; DEM step = FE step / substeps)");
+    c.dt = s.real("dt", 0.0, Range::non_negative(), "s",
+                  "FE time step; 0 = safety x the smallest stable limit (FE with the disk-edge springs, "
+                  "substeps x DEM); larger than a limit is refused");
+    c.safety = s.real("safety", 0.9, Range{0.0, 1.0, true, false}, "", "fraction of the stable step when dt = 0");
+    c.rayleigh_alpha = s.real("rayleigh_alpha", 0.0, Range::non_negative(), "1/s", "FE mass-proportional damping");
+    c.rayleigh_beta = s.real("rayleigh_beta", 0.0, Range::non_negative(), "s", "FE stiffness-proportional damping");
+    s.finish();
+  }
+  // DEM region.
+  c.particles = read_particles(root.child("particles", true, "the disks"), case_dir, ParticleSources{true});
+  c.contact = read_contact(root.child("contact", true, "disk-disk contact law"));
+  {
+    Section s = root.child("dem", false, "DEM settings");
+    if (s.has("skin") || s.describing())
+      c.skin = s.real("skin", 1e-4, Range::positive(), "m", "Verlet skin", "0.2 mean radius");
+    c.local_damping = s.real("local_damping", 0.0, Range::half_open(0, 1), "", "Cundall local damping alpha of the disks");
+    c.bond = s.boolean("bond", false, "bond every touching disk pair at the start (needs contact bond strengths)");
+    c.bond_gap = s.real("bond_gap_tolerance", 0.01, Range::non_negative(), "",
+                        "disk pairs whose gap is below this fraction of the smaller radius get bonded");
+    s.finish();
+  }
+  // Coupling.
+  {
+    Section s = root.child("coupling", true, "the FE-DEM interface (DESIGN.md §4)");
+    c.interface_set = s.text("interface", "", "edge set of the mesh the disks may touch; empty: every free edge");
+    c.substeps = static_cast<int>(s.integer("substeps", 1, Range::closed(1, 10000), "DEM steps per FE step"));
+    c.edge_law = read_contact(s.child("contact", true, "disk-edge contact law (own kn, kt, mu, damping, rolling, bond strengths)"));
+    c.bond_interface = s.boolean("bond", false,
+                                 "bond every disk touching an interface edge at the start (needs coupling.contact bond strengths)");
+    c.bond_interface_gap = s.real("bond_gap_tolerance", 0.01, Range::non_negative(), "",
+                                  "disk-edge gaps below this fraction of the disk radius get bonded");
+    s.finish();
+  }
+  {
+    Section s = root.child("time", true, "run length");
+    c.t_end = s.real("t_end", std::nullopt, Range::positive(), "s", "end time");
+    s.finish();
+  }
+  {
+    Section s = root.child("output", false, "what to write");
+    c.every = s.integer("every", 100, Range::closed(1, 1e12), "FE steps between field + particle snapshots (and the last)");
+    c.series_every = s.integer("series_every", 10, Range::closed(1, 1e12),
+                               "FE steps between rows of /series (each row also checks for blow-up)");
+    c.blowup_fraction = s.real("blowup_fraction", 0.25, Range{0.0, 1.0, true, false}, "",
+                               "the run fails when |energy balance error| exceeds this fraction of the energy in play");
+    for (auto& p : s.children("probes", false,
+                              "node sets whose mean displacement and summed internal force (reaction) go to /series")) {
+      ProbeSpec ps;
+      ps.name = p.text("name", std::nullopt, "series prefix: <name>_ux, _uy, _fx, _fy");
+      ps.set = p.text("set", std::nullopt, "node set");
+      ps.where = p.file() + ": " + p.key_path("set");
+      p.finish();
+      c.probes.push_back(ps);
+    }
+    s.finish();
+  }
+  root.finish();
+  if (!root.describing()) {
+    if (c.bond && !has_bond_strengths(c.contact))
+      throw InputError(root.file() + ": $.dem.bond: bonds need contact.bond_normal_strength and "
+                       "bond_shear_strength > 0 (a bond of zero strength breaks at once)");
+    if (c.bond_interface && !has_bond_strengths(c.edge_law))
+      throw InputError(root.file() + ": $.coupling.bond: bonds need coupling.contact.bond_normal_strength and "
+                       "bond_shear_strength > 0 (a bond of zero strength breaks at once)");
+  }
+  return c;
+}
+
+struct Probe { std::string name; std::vector<int> nodes; };
+
+// One row of /series: time, every energy term of the coupled ledger, bonds, probes.
+void write_series(coupling::SurfaceOutput& out, const coupling::SurfaceCoupling& cp,
+                  const fem::ExplicitSolver& fe, const dem::DemSystem& dem,
+                  const std::vector<Probe>& probes) {
+  const auto e = cp.energies();
+  const std::pair<const char*, double> row[] = {
+      {"time", cp.time()},
+      {"step", static_cast<double>(cp.steps())},
+      {"fe_kinetic", e.fe.kinetic},
+      {"fe_strain", e.fe.internal},
+      {"fe_damping", e.fe.damping},
+      {"fe_external", e.fe.external},
+      {"dem_kinetic", e.dem.kinetic},
+      {"dem_elastic", e.dem.elastic},
+      {"dem_work_gravity", e.dem.work_gravity},
+      {"dem_work_walls", e.dem.work_walls},
+      {"dem_dissipated_friction", e.dem.dissipated_friction},
+      {"dem_dissipated_viscous", e.dem.dissipated_viscous},
+      {"dem_dissipated_local_damping", e.dem.dissipated_local_damping},
+      {"dem_dissipated_rolling", e.dem.dissipated_rolling},
+      {"dem_dissipated_bonds", e.dem.dissipated_bonds},
+      {"interface_elastic", e.interface_elastic},
+      {"interface_dissipated", e.interface_dissipated},
+      {"interface_work_on_fe", e.interface_work_on_fe},
+      {"stored", e.stored()},
+      {"dissipated", e.dissipated()},
+      {"work_in", e.work_in()},
+      {"initial", e.initial},
+      {"balance_error", e.balance_error()},
+      {"bonds", static_cast<double>(dem.bonded_count())},
+      {"broken_bonds", static_cast<double>(dem.broken_bonds())},
+      {"interface_bonds", static_cast<double>(cp.bonded_count())},
+      {"interface_broken_bonds", static_cast<double>(cp.broken_bonds())},
+      {"interface_fx", cp.force_on_disks().x()},
+      {"interface_fy", cp.force_on_disks().y()},
+  };
+  for (const auto& [name, v] : row) out.series(name, v);
+  const auto u = fe.displacement();
+  const auto f = fe.internal_force();
+  for (const auto& p : probes) {
+    double ux = 0, uy = 0, fx = 0, fy = 0;
+    for (int n : p.nodes) { ux += u[2 * n]; uy += u[2 * n + 1]; fx += f[2 * n]; fy += f[2 * n + 1]; }
+    out.series(p.name + "_ux", ux / p.nodes.size());
+    out.series(p.name + "_uy", uy / p.nodes.size());
+    out.series(p.name + "_fx", fx);
+    out.series(p.name + "_fy", fy);
+  }
+}
+
+// Energy in play: the largest of the stored, dissipated and supplied energy so far.
+double energy_in_play(const coupling::CoupledEnergies& e) {
+  return std::max({e.initial, e.stored(), e.dissipated(), std::abs(e.work_in())});
+}
+
+// A run that blows up stops with a diagnostic (the output written so far stays valid).
+void check_health(const coupling::SurfaceCoupling& cp, const fem::ExplicitSolver& fe,
+                  double scale, double fraction) {
+  const auto e = cp.energies();
+  if (!fe.finite() || !std::isfinite(e.stored()) || !std::isfinite(e.balance_error()))
+    throw RunError("non-finite state at FE step " + std::to_string(cp.steps()) + " (t = " + core::fmt(cp.time()) +
+                   " s): the run blew up; lower explicit.dt or raise coupling.substeps, or check the stiffnesses");
+  const double err = std::abs(e.balance_error());
+  if (err > fraction * std::max(scale, 1e-300))
+    throw RunError("energy balance error " + core::fmt(err) + " J/m is " + core::fmt(err / scale) +
+                   " of the energy in play (" + core::fmt(scale) + " J/m) at FE step " + std::to_string(cp.steps()) +
+                   " (t = " + core::fmt(cp.time()) + " s), above output.blowup_fraction = " + core::fmt(fraction) +
+                   ": energy grows, the run is unstable");
+}
+
+}  // namespace
+
+std::string describe_surface_case() {
+  std::vector<core::ParamDoc> docs;
+  Section s = Section::describing(&docs);
+  read_case(s, ".");
+  return "A case file with a \"coupling\" section is a surface-coupled FE + DEM run (DESIGN.md §4).\n\n" +
+         core::docs_markdown(docs);
+}
+
+int run_surface_case(const core::Json& root, const RunOptions& opts) {
+  if (!opts.restart.empty())
+    throw InputError("fdem run --restart: surface-coupled runs do not restart from checkpoints");
+  const std::string& path = opts.case_path;
+  const std::string case_dir = fs::path(path).parent_path().string();
+  Section sec(root, path);
+  const SurfaceCase c = read_case(sec, case_dir.empty() ? "." : case_dir);
+
+  // FE region. Its own step is replaced by the coupled one (SurfaceCouplingOptions::dt).
+  auto model = build_fe_model(c.mesh, c.materials, c.plane, path);
+  const fem::Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
+  std::vector<Probe> probes;
+  for (const auto& p : c.probes) probes.push_back({p.name, fem::node_set(model->mesh(), p.set, p.where)});
+  fem::ExplicitOptions eo;
+  eo.check_dt = false;  // checked below against the coupled limit, naming $.explicit.dt
+  eo.rayleigh_alpha = c.rayleigh_alpha;
+  eo.rayleigh_beta = c.rayleigh_beta;
+  fem::ExplicitSolver fe(*model, loads, eo);
+
+  // DEM region.
+  dem::DemSystem dem;
+  build_particles(c.particles, dem.particles);
+  if (dem.particles.size() == 0) throw InputError(path + ": $.particles: no disk");
+  dem.law = dem::ContactLaw(c.contact);
+  dem.wall_law = dem.law;
+  dem.gravity = c.gravity;
+  dem.local_damping = c.local_damping;
+  dem.track_energy = true;
+  double rmean = 0;
+  for (double r : dem.particles.r) rmean += r;
+  rmean /= static_cast<double>(dem.particles.size());
+  dem.skin = c.skin.value_or(0.2 * rmean);
+
+  // Coupling. Its set-up errors name the case file and the field.
+  auto edges = coupling::make_interface(model->mesh(), c.interface_set, path + ": $.coupling.interface");
+  coupling::SurfaceCouplingOptions co;
+  co.law = c.edge_law;
+  co.substeps = c.substeps;
+  co.dt = c.dt;
+  co.safety = c.safety;
+  std::unique_ptr<coupling::SurfaceCoupling> cp;
+  try {
+    cp = std::make_unique<coupling::SurfaceCoupling>(dem, fe, std::move(edges), co);
+  } catch (const InputError& e) {
+    throw InputError(path + ": $.coupling: " + e.what());
+  }
+  const double dem_limit = cp->dem_dt_limit(), fe_limit = cp->fe_dt_limit();
+  if (fe.dt() > fe_limit)
+    throw InputError(path + ": $.explicit.dt: " + core::fmt(fe.dt()) + " s is above the FE stable limit " +
+                     core::fmt(fe_limit) + " s (FE region " + core::fmt(fe.critical_dt()) +
+                     " s, stiffened by the disk-edge springs coupling.contact.kn = " + core::fmt(c.edge_law.kn) +
+                     " N/m); allowed range (0, " + core::fmt(fe_limit) + "] s");
+  if (dem.dt > dem_limit)
+    throw InputError(path + ": $.explicit.dt: the DEM step dt / coupling.substeps = " + core::fmt(fe.dt()) + " / " +
+                     std::to_string(c.substeps) + " = " + core::fmt(dem.dt) + " s is above the DEM stable limit " +
+                     core::fmt(dem_limit) + " s = 0.3 sqrt(m_min / k_max) (disk-disk and disk-edge springs); allowed "
+                     "range of explicit.dt (0, " + core::fmt(c.substeps * dem_limit) + "] s, or raise $.coupling.substeps");
+  try {
+    cp->prepare();
+  } catch (const InputError& e) {
+    throw InputError(path + ": $.particles: " + e.what());
+  }
+  if (c.bond) dem.bond_contacts(c.bond_gap);
+  const std::int64_t edge_bonds = c.bond_interface ? cp->bond_interface(c.bond_interface_gap) : 0;
+
+  const std::string label = fs::path(path).parent_path().filename().string();
+  const auto nsteps = static_cast<std::int64_t>(std::ceil(c.t_end / fe.dt() - 1e-9));
+  std::fprintf(stderr,
+               "[%s] %s: %d %s elements, %zu disks, %zu interface edges; FE dt = %.4g s (limit %.4g s), "
+               "DEM dt = %.4g s (limit %.4g s, %d substeps); %lld disk bonds, %lld disk-edge bonds; "
+               "%lld FE steps, %d thread(s)\n",
+               label.c_str(), c.title.c_str(), model->n_elements(), fem::element_name(model->mesh().type).c_str(),
+               dem.particles.size(), cp->interface().size(), fe.dt(), fe_limit, dem.dt, dem_limit, c.substeps,
+               static_cast<long long>(dem.bonded_count()), static_cast<long long>(edge_bonds),
+               static_cast<long long>(nsteps), omp_get_max_threads());
+
+  coupling::SurfaceOutput out(opts.out_dir, *model, path, opts.case_text, opts.threads);
+  out.file().attribute("/meta", "fe_dt", fe.dt());
+  out.file().attribute("/meta", "dem_dt", dem.dt);
+  out.file().attribute("/meta", "substeps", static_cast<std::int64_t>(c.substeps));
+  out.file().attribute("/meta", "particles", static_cast<std::int64_t>(dem.particles.size()));
+  out.file().attribute("/meta", "interface_edges", static_cast<std::int64_t>(cp->interface().size()));
+  write_series(out, *cp, fe, dem, probes);
+  out.snapshot(fe, dem, *cp);
+
+  core::Progress progress(label, nsteps, opts.progress);
+  double scale = energy_in_play(cp->energies());
+  try {
+    for (std::int64_t n = 1; n <= nsteps; ++n) {
+      cp->step();
+      const bool s_out = n % c.series_every == 0 || n == nsteps, f_out = n % c.every == 0 || n == nsteps;
+      if (s_out) {
+        write_series(out, *cp, fe, dem, probes);
+        scale = std::max(scale, energy_in_play(cp->energies()));
+        check_health(*cp, fe, scale, c.blowup_fraction);
+      }
+      if (f_out) out.snapshot(fe, dem, *cp);
+      progress.update(n, cp->time());
+      if (core::interrupted()) {
+        if (!s_out) write_series(out, *cp, fe, dem, probes);
+        if (!f_out) out.snapshot(fe, dem, *cp);
+        out.status("interrupted");
+        out.close();
+        std::fprintf(stderr, "[%s] interrupted at FE step %lld; output in %s is complete up to here\n",
+                     label.c_str(), static_cast<long long>(n), opts.out_dir.c_str());
+        return 130;
+      }
+    }
+  } catch (const RunError&) {
+    out.snapshot(fe, dem, *cp);  // the last state, for diagnosis
+    out.status("failed");
+    out.close();
+    throw;
+  }
+  progress.finish(nsteps, cp->time());
+  const auto e = cp->energies();
+  std::fprintf(stderr, "[%s] done: %s/run.h5 (+ run.xmf); energy balance error %.3g J/m of %.3g J/m in play; "
+               "%lld disk bonds and %lld disk-edge bonds broken; coupling %.3g s detect + %.3g s interface\n",
+               label.c_str(), opts.out_dir.c_str(), e.balance_error(), scale,
+               static_cast<long long>(dem.broken_bonds()), static_cast<long long>(cp->broken_bonds()),
+               cp->timers().detect, cp->timers().interface);
+  out.status("completed");
+  out.close();
+  return 0;
+}
+
+}  // namespace fdem::cases
