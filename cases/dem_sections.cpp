@@ -81,6 +81,9 @@ ParticlesSection read_particles(Section s, const std::string& case_dir, Particle
                                          "disks in an even column (odd columns, shifted up by r, have one fewer)"));
     hb.origin = h.vec2("origin", Vec2::Zero(), Range::any(), "m",
                        "lower-left corner of the block (width 2 r + (columns - 1) sqrt(3) r, height 2 r rows)");
+    if (h.has("notch") || h.describing())
+      hb.notch = h.reals("notch", 4, std::vector<double>{0, 0, 0, 0}, Range::any(), "m",
+                         "[x_min, y_min, x_max, y_max]: disks whose centre lies in this box are left out (a notch)");
     h.finish();
   }
   s.finish();
@@ -139,8 +142,12 @@ BuiltParticles build_particles(const ParticlesSection& ps, dem::Particles& parti
     for (int c = 0; c < hb.columns; ++c) {
       const double x = hb.origin.x() + r + c * std::sqrt(3.0) * r;
       const int n = c % 2 == 0 ? hb.rows : hb.rows - 1;
-      for (int k = 0; k < n; ++k)
-        particles.add(id++, Vec2(x, hb.origin.y() + r * (1 + (c % 2)) + 2 * r * k), r, m);
+      for (int k = 0; k < n; ++k) {
+        const Vec2 p(x, hb.origin.y() + r * (1 + (c % 2)) + 2 * r * k);
+        const auto& b = hb.notch;
+        if (!b.empty() && p.x() >= b[0] && p.x() <= b[2] && p.y() >= b[1] && p.y() <= b[3]) continue;
+        particles.add(id++, p, r, m);
+      }
     }
   }
   return out;

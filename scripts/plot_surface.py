@@ -4,7 +4,7 @@
 
 Always: <prefix>_energy.png, the coupled energy ledger (FE, DEM, interface, dissipated,
 supplied, balance error). A run with probes "load" (loaded node set), "mid" (mid-span
-node at mid-depth) and "axis" (nodes above the supports at mid-depth), the cracked beam,
+node at mid-depth) and "axis_left", "axis_right" (above the supports at mid-depth), the cracked beam,
 also gives <prefix>_load_deflection.png (with the uncracked Timoshenko line from the
 mesh extent and the first material) and <prefix>_crack.png (broken disk-disk bonds).
 """
@@ -36,8 +36,11 @@ def energy_plot(f, out, prefix):
     a.set_ylabel("energy (J/m)")
     a.legend(fontsize=8)
     a.grid(alpha=0.3)
+    # Relative to the energy in play so far (largest stored, dissipated or supplied energy),
+    # floored at 1e-3 of its final value so the first rows (energies ~ 1e-20) do not count.
     scale = np.maximum.accumulate(np.maximum.reduce([np.abs(s["work_in"]), s["stored"], s["dissipated"], s["initial"]]))
-    rel = np.where(scale > 0, s["balance_error"] / np.where(scale > 0, scale, 1), 0)
+    scale = np.maximum(scale, 1e-3 * scale[-1])
+    rel = s["balance_error"] / scale
     b.plot(t, rel)
     b.set_ylabel("balance error /\nenergy in play")
     b.set_xlabel("time (s)")
@@ -63,9 +66,8 @@ def beam_stiffness(f):
 def beam_plots(f, out, prefix):
     s = {k: f["/series/" + k][()] for k in f["/series"].keys()}
     P = -s["load_fy"]
-    d = -(s["mid_uy"] - s["axis_uy"])
+    d = -(s["mid_uy"] - 0.5 * (s["axis_left_uy"] + s["axis_right_uy"]))
     k, L, D, c = beam_stiffness(f)
-    ft = c.get("flexural_check", {}).get("f_t")
     fig, a = plt.subplots(figsize=(7, 5))
     a.plot(d * 1e6, P / 1e3, label="fdem (FE + bonded DEM block)")
     dl = np.linspace(0, d.max(), 50)

@@ -12,18 +12,6 @@
 namespace fdem::coupling::test {
 namespace {
 
-// Largest |balance error| over the run, relative to the energy in play so far (the
-// largest of the stored, dissipated and supplied energy).
-double max_relative_balance_error(core::H5File& f) {
-  const auto err = f.read_doubles("/series/balance_error"), st = f.read_doubles("/series/stored"),
-             di = f.read_doubles("/series/dissipated"), w = f.read_doubles("/series/work_in");
-  double scale = 0, worst = 0;
-  for (std::size_t k = 0; k < err.size(); ++k) {
-    scale = std::max({scale, st[k], di[k], std::abs(w[k])});
-    if (scale > 0) worst = std::max(worst, std::abs(err[k]) / scale);
-  }
-  return worst;
-}
 
 // 300 disks dropped on a slab with a fixed bottom. After 1 s they are at rest on it: the
 // bottom reaction (summed internal force of the bottom nodes) carries the disks and the
@@ -58,6 +46,32 @@ TEST(SurfaceCases, ImpactCaseBalancesEnergyAndCarriesTheWeightOfTheDisks) {
   EXPECT_HAS(t, "Name=\"particles\"");
   EXPECT_HAS(t, "/particles/" + std::to_string(last) + "/position");
   EXPECT_HAS(t, "/fields/" + std::to_string(last) + "/position");
+}
+
+// The cracked beam up to just past the first failure (7.5 ms of the case's 20 ms): the
+// uncracked part of the load-deflection curve follows Timoshenko's beam within 3 %
+// (measured -1.1 %), the crack starts at the notch under the load and the load drops.
+TEST(SurfaceCases, CrackedBeamElasticSlopeMatchesBeamTheoryAndCrackStartsUnderTheLoad) {
+  core::H5File f(run_edited("cracked_beam", [](core::Json& j) { j["time"]["t_end"] = 0.0075; }),
+                 core::H5File::Mode::Read);
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "completed");
+  const BeamCurve c = beam_curve(f);
+  const double k = timoshenko_stiffness(3e10, 0.2, 0.5, 0.1);
+  ASSERT_LT(c.first_break, c.t.size()) << "no bond broke";
+  std::printf("cracked_beam: elastic slope %.6g N/m/m, Timoshenko %.6g (ratio %.4f); first break at t = %.4g s, "
+              "P = %.5g N/m, d = %.4g m; %g bonds broken at t = %.4g s, P = %.5g N/m\n",
+              c.elastic_slope, k, c.elastic_slope / k, c.t[c.first_break], c.P[c.first_break], c.d[c.first_break],
+              c.broken.back(), c.t.back(), c.P.back());
+  EXPECT_NEAR(c.elastic_slope / k, 1.0, 0.03);
+  EXPECT_GT(c.broken.back(), 20);
+  EXPECT_LT(c.P.back(), 0.8 * c.P[c.first_break]) << "no softening after the first failure";
+  // The crack: broken bonds above the notch, on the mid-span line.
+  const auto centres = broken_bond_centres(f);
+  ASSERT_FALSE(centres.empty());
+  double xm = 0;
+  for (const auto& p : centres) xm += p.x() / centres.size();
+  EXPECT_NEAR(xm, 0.25, 0.005);
+  EXPECT_LT(max_relative_balance_error(f), 1e-2);
 }
 
 core::Json& short_run(core::Json& j) {
