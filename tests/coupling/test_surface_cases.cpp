@@ -74,6 +74,29 @@ TEST(SurfaceCases, CrackedBeamElasticSlopeMatchesBeamTheoryAndCrackStartsUnderTh
   EXPECT_LT(max_relative_balance_error(f), 1e-2);
 }
 
+// The blow-up check: a balance error above output.blowup_fraction of the energy in play
+// stops the run with a RunError, after the output is closed as "failed" (still readable).
+TEST(SurfaceCases, BlowUpCheckStopsTheRunAndKeepsTheOutputReadable) {
+  std::string h5;
+  EXPECT_THROW(
+      {
+        try {
+          run_edited("surface_impact", [](core::Json& j) {
+            j["time"]["t_end"] = 0.2;
+            j["output"]["blowup_fraction"] = 1e-9;  // far below the O(dt) error of the impacts
+            j["output"]["series_every"] = 1;
+          });
+        } catch (const RunError& e) {
+          EXPECT_HAS(std::string(e.what()), "above output.blowup_fraction");
+          throw;
+        }
+      },
+      RunError);
+  core::H5File f(scratch("surface_impact") + "/run.h5", core::H5File::Mode::Read);
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "failed");
+  EXPECT_GE(f.list("/particles").size(), 2u);  // the first snapshot and the last state
+}
+
 core::Json& short_run(core::Json& j) {
   j["time"]["t_end"] = 1e-3;
   return j;
