@@ -39,7 +39,8 @@ void usage() {
       "coupled. Prints key=value lines: step_s (wall time per coupled step) and its parts\n"
       "fe_s, dem_s (each model alone), detect_s and interface_s (coupling timers),\n"
       "coupling_fraction = (detect_s + interface_s) / step_s, detect_s_half (half the bed on\n"
-      "half the slab) and detect_ratio_full_over_half, identical_1_vs_N_threads.");
+      "half the slab) and detect_ratio_full_over_half, the same for steps with a forced DEM\n"
+      "rebuild (CGAL broad phase), identical_1_vs_N_threads.");
 }
 
 constexpr int kSubsteps = 4;
@@ -135,6 +136,8 @@ struct Timing {
   double step = 0, detect = 0, interface = 0, fe_dt = 0, dem_dt = 0;
   std::size_t disks = 0, elements = 0, edges = 0, candidates = 0;
   long long broad_phases = 0;  // during the timed steps
+  double detect_rebuild = 0;     // detect time of a step whose DEM rebuild forces a broad phase
+  long long forced_broad_phases = 0;
 };
 
 Timing time_coupled(double fraction, const BenchArgs& a) {
@@ -155,6 +158,16 @@ Timing time_coupled(double fraction, const BenchArgs& a) {
   t.edges = pb.coupling->interface().size();
   t.candidates = pb.coupling->candidates();
   t.broad_phases = t1.broad_phases - t0.broad_phases;
+  // Steps with a forced DEM neighbour rebuild: the coupling redoes its CGAL broad phase.
+  const auto t2 = pb.coupling->timers();
+  constexpr int kForced = 5;
+  for (int n = 0; n < kForced; ++n) {
+    pb.dem.request_rebuild();
+    pb.coupling->step();
+  }
+  const auto& t3 = pb.coupling->timers();
+  t.detect_rebuild = (t3.detect - t2.detect) / kForced;
+  t.forced_broad_phases = t3.broad_phases - t2.broad_phases;
   return t;
 }
 
@@ -222,11 +235,14 @@ int bench_surface(int argc, char** argv) {
               "substeps=%d\nfe_dt=%.4g\ndem_dt=%.4g\ntimed_steps=%ld\nwarmup_steps=%ld\ncandidates=%zu\nbroad_phases=%lld\n"
               "step_s=%.4g\nfe_s=%.4g\ndem_s=%.4g\ndetect_s=%.4g\ninterface_s=%.4g\ncoupling_fraction=%.4g\n"
               "half_disks=%zu\nhalf_interface_edges=%zu\nhalf_candidates=%zu\ndetect_s_half=%.4g\n"
-              "detect_ratio_full_over_half=%.4g\ninterface_s_half=%.4g\n",
+              "detect_ratio_full_over_half=%.4g\ninterface_s_half=%.4g\n"
+              "forced_broad_phases=%lld\ndetect_s_with_broad_phase=%.4g\ndetect_s_with_broad_phase_half=%.4g\n"
+              "broad_phase_ratio_full_over_half=%.4g\n",
               a.threads, full.disks, full.elements, full.edges, kSubsteps, full.fe_dt, full.dem_dt, a.steps,
               a.warmup, full.candidates, full.broad_phases, full.step, fe_s, dem_s, full.detect, full.interface,
               (full.detect + full.interface) / full.step, half.disks, half.edges, half.candidates, half.detect,
-              full.detect / half.detect, half.interface);
+              full.detect / half.detect, half.interface, full.forced_broad_phases, full.detect_rebuild,
+              half.detect_rebuild, full.detect_rebuild / half.detect_rebuild);
   if (a.check_threads) {
     // A short run at 1 thread and at N (2 if N is 1): the final states must be the same bits.
     const int other = a.threads == 1 ? 2 : a.threads;
