@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "dem/dem_system.hpp"
 #include "tests/coupling/surface_case_runner.hpp"
 
 namespace fdem::coupling::test {
@@ -72,6 +73,54 @@ TEST(SurfaceCases, CrackedBeamElasticSlopeMatchesBeamTheoryAndCrackStartsUnderTh
   for (const auto& p : centres) xm += p.x() / centres.size();
   EXPECT_NEAR(xm, 0.25, 0.005);
   EXPECT_LT(max_relative_balance_error(f), 1e-2);
+}
+
+// The cracked beam's lattice springs (read from its case file) give the concrete's plane-
+// stress E = 30 GPa and nu = 0.2 (cases/cracked_beam/README.md): a periodic cell of the
+// bonded hexagonal lattice strained at an imposed velocity gradient has the stresses of
+// the Lame constants lambda = (sqrt 3 / 4)(kn - kt), mu = (sqrt 3 / 4)(kn + kt).
+TEST(SurfaceCases, CrackedBeamLatticeSpringsGiveTheConcreteModuli) {
+  const core::Json j = core::load_json_file(kCases + "cracked_beam/case.json");
+  dem::ContactParams p;
+  p.kn = j["contact"]["kn"].get<double>();
+  p.kt = j["contact"]["kt"].get<double>();
+  p.mu = 0.5;
+  p.bond_normal_strength = p.bond_shear_strength = 1e12;  // elastic only
+  const double r = j["particles"]["hexagonal"]["radius"].get<double>(), rho = j["particles"]["density"].get<double>();
+  auto stress_at = [&](const Mat2& L, int steps) {
+    dem::DemSystem s;
+    const int nc = 12, nr = 10;  // nc even: the lattice is periodic in x
+    for (int c = 0; c < nc; ++c)
+      for (int k = 0; k < nr; ++k)
+        s.particles.add(1 + c * nr + k, Vec2(r + c * std::sqrt(3.0) * r, r * (0.5 + c % 2) + 2 * r * k), r,
+                        dem::disk_mass(rho, r));
+    s.boundary = dem::Boundary::Periodic;
+    s.cell.set_h(Vec2(nc * std::sqrt(3.0) * r, 2 * r * nr).asDiagonal());
+    s.law = dem::ContactLaw(p);
+    s.wall_law = s.law;
+    s.skin = 0.2 * r;
+    s.dt = 0.5 * s.stable_time_step();
+    s.prepare();
+    EXPECT_EQ(s.bond_contacts(0.01), 3 * nc * nr);  // 6 bonds per disk
+    s.cell.control.imposed_L = L;
+    s.run(steps);
+    return std::make_pair(s.stress(), s.time());
+  };
+  const double rate = 0.1;  // 1/s; 2000 steps of ~1e-7 s: strain ~ 2e-5
+  const auto [sx, tx] = stress_at(Mat2{{rate, 0}, {0, 0}}, 2000);
+  const auto [ss, ts] = stress_at(Mat2{{0, rate}, {0, 0}}, 2000);
+  const double eps = rate * tx, gamma = rate * ts;
+  const double a = std::sqrt(3.0) / 4, lambda = a * (p.kn - p.kt), mu = a * (p.kn + p.kt);
+  EXPECT_NEAR(sx(0, 0) / eps, lambda + 2 * mu, 1e-3 * (lambda + 2 * mu));
+  EXPECT_NEAR(sx(1, 1) / eps, lambda, 1e-3 * (lambda + 2 * mu));
+  EXPECT_NEAR(ss(0, 1) / gamma, mu, 1e-3 * mu);
+  // Plane-stress moduli of the measured constants.
+  const double l = sx(1, 1) / eps, m = 0.5 * (sx(0, 0) / eps - l);
+  const double E = 4 * m * (l + m) / (l + 2 * m), nu = l / (l + 2 * m);
+  std::printf("lattice: lambda %.5g (formula %.5g), mu %.5g (shear %.5g, formula %.5g) Pa; E %.5g Pa, nu %.5f\n", l,
+              lambda, m, ss(0, 1) / gamma, mu, E, nu);
+  EXPECT_NEAR(E, 3e10, 3e10 * 2e-3);
+  EXPECT_NEAR(nu, 0.2, 1e-3);
 }
 
 // The blow-up check: a balance error above output.blowup_fraction of the energy in play
