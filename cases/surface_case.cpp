@@ -245,8 +245,11 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
 
   // DEM region.
   dem::DemSystem dem;
-  build_particles(c.particles, dem.particles);
+  BuiltParticles built = build_particles(c.particles, dem.particles);
   if (dem.particles.size() == 0) throw InputError(path + ": $.particles: no disk");
+  if (built.from_file && built.file_boundary != dem::Boundary::Open)
+    throw InputError(path + ": $.particles.file: " + c.particles.file +
+                     " is a periodic packing; a coupled run has an open DEM region");
   dem.law = dem::ContactLaw(c.contact);
   dem.wall_law = dem.law;
   dem.gravity = c.gravity;
@@ -286,6 +289,7 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
   } catch (const InputError& e) {
     throw InputError(path + ": $.particles: " + e.what());
   }
+  if (!built.history.empty()) dem::restore_pair_history(dem, built.history);  // packing file: bonds, springs
   if (c.bond) dem.bond_contacts(c.bond_gap);
   const std::int64_t edge_bonds = c.bond_interface ? cp->bond_interface(c.bond_interface_gap) : 0;
 
