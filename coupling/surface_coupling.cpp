@@ -108,9 +108,17 @@ double SurfaceCoupling::dem_dt_limit() const {
 double SurfaceCoupling::fe_dt_limit() const {
   // An edge node carries the FE stiffness and the disk-edge springs of the disks along its
   // edges: omega^2 <= omega_FE^2 + k_node / m_node with omega_FE = 2 / dt_crit and
-  // k_node = k_n (1 + (L_a + L_b) / (6 r_min)) (each contact adds k_n N_a^2; N_a^2 averages
+  // k_node = max(k_n, k_t) (1 + (L_a + L_b) / (6 r_min)) (each contact adds k_n N_a^2; N_a^2 averages
   // 1/3 along a straight edge; one disk of radius r_min every 2 r_min), and central
   // differences are stable for dt <= 2 / omega.
+  // With n > 1 DEM substeps the spring term is multiplied by 1.5 n: an empirical rule, not
+  // a derivation. The node then feels the mean of n disk positions over the step (a lag),
+  // and the bonded cracked beam (stiff normal and tangential interface springs) went
+  // unstable at 0.60 (n = 4, after 2.3 ms) and 0.51 (n = 8) of the n = 1 limit while it
+  // stayed stable over 3-4 ms at 0.9 (n = 2), 0.57 (n = 4) and 0.44 (n = 8); the rule
+  // allows 0.68, 0.50 and 0.36 there (times the safety factor). A nodal-partition
+  // sub-cycling (interface nodes on the DEM step) would lift the restriction.
+  const double n_sub = opt_.substeps > 1 ? 1.5 * opt_.substeps : 1.0;
   const auto& r = dem_.particles.r;
   const double rmin = r.empty() ? 1.0 : *std::min_element(r.begin(), r.end());
   std::vector<double> len(edges_.nodes.size(), 0.0);
@@ -125,23 +133,21 @@ double SurfaceCoupling::fe_dt_limit() const {
   const double w_fe = 2.0 / fe_.critical_dt();
   double limit = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < edges_.nodes.size(); ++k) {
-    const double kn = opt_.law.kn * (1 + len[k] / (6 * rmin));
-    const double w2 = w_fe * w_fe + kn / mass[2 * edges_.nodes[k]];
+    const double kn = std::max(opt_.law.kn, opt_.law.kt) * (1 + len[k] / (6 * rmin));
+    const double w2 = w_fe * w_fe + n_sub * kn / mass[2 * edges_.nodes[k]];
     limit = std::min(limit, 2.0 / std::sqrt(w2));
   }
   return limit;
 }
 
-void SurfaceCoupling::place_nodes(double s) {
+void SurfaceCoupling::place_nodes() {
   const auto u = fe_.displacement();
   const auto vh = fe_.velocity_half();
   const auto& X = fe_.model().mesh().nodes;
-  const double back = (1.0 - s) * fe_.dt();
   for (std::size_t k = 0; k < edges_.nodes.size(); ++k) {
     const int a = edges_.nodes[k];
-    const Vec2 v(vh[2 * a], vh[2 * a + 1]);
-    x_nodes_[k] = X[a] + Vec2(u[2 * a], u[2 * a + 1]) - back * v;
-    v_nodes_[k] = v;
+    x_nodes_[k] = X[a] + Vec2(u[2 * a], u[2 * a + 1]);
+    v_nodes_[k] = Vec2(vh[2 * a], vh[2 * a + 1]);
   }
 }
 
@@ -238,78 +244,89 @@ static void resolve_group(SurfaceCoupling::Candidate* c, int nc, const Interface
 void SurfaceCoupling::narrow_phase(double dt) {
   auto& P = dem_.particles;
   const int ng = static_cast<int>(group_.size()) - 1;
-  const double t0 = omp_get_wtime();
   Candidate* cd = cand_.data();
-#pragma omp parallel for schedule(static) if (ng >= kMinParallelGroups)
-  for (int g = 0; g < ng; ++g) {
-    Candidate* c = cd + group_[g];
-    const int nc = group_[g + 1] - group_[g];
-    const int i = c[0].disk;
-    double lost = 0;
-    resolve_group(c, nc, edges_, node_slot_, x_nodes_, Vec2(P.x[i], P.y[i]), P.r[i], law_, lost);
-    c[0].d = lost;  // forgotten springs, added to the first candidate's dissipation below
-  }
-  const double t1 = omp_get_wtime();
   const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (ng >= kMinParallelGroups)
-  for (int g = 0; g < ng; ++g) {
-    for (int q = group_[g]; q < group_[g + 1]; ++q) {
-      Candidate& c = cd[q];
-      const double lost = q == group_[g] ? c.d : 0.0;
-      c.force.setZero();
-      c.torque = c.mr = c.fn = c.ft = c.e_el = 0;
-      c.d = lost;
-      c.broke = false;
-      const int i = c.disk;
-      if (!c.keep) {
-        if (c.state.bonded || c.state.ut != 0 || c.state.theta_r != 0) {
-          dem::ContactForce f;
-          law_.forget_energy(c.state, f);
-          c.d += f.d_friction + f.d_rolling;
-          c.state = dem::ContactState{};
+  double t_resolve = 0, t_force = 0;
+  // One parallel region, two loops with the same static schedule: each thread resolves and
+  // then computes the contacts of the same disks, so the second loop needs no barrier.
+#pragma omp parallel if (ng >= kMinParallelGroups)
+  {
+    const double ta = omp_get_wtime();
+#pragma omp for schedule(static) nowait
+    for (int g = 0; g < ng; ++g) {
+      Candidate* c = cd + group_[g];
+      const int nc = group_[g + 1] - group_[g];
+      const int i = c[0].disk;
+      double lost = 0;
+      resolve_group(c, nc, edges_, node_slot_, x_nodes_, Vec2(P.x[i], P.y[i]), P.r[i], law_, lost);
+      c[0].d = lost;  // forgotten springs, added to the first candidate's dissipation below
+    }
+    const double tb = omp_get_wtime();
+#pragma omp for schedule(static) nowait
+    for (int g = 0; g < ng; ++g) {
+      for (int q = group_[g]; q < group_[g + 1]; ++q) {
+        Candidate& c = cd[q];
+        const double lost = q == group_[g] ? c.d : 0.0;
+        c.force.setZero();
+        c.torque = c.mr = c.fn = c.ft = c.e_el = 0;
+        c.d = lost;
+        c.broke = false;
+        const int i = c.disk;
+        if (!c.keep) {
+          if (c.state.bonded || c.state.ut != 0 || c.state.theta_r != 0) {
+            dem::ContactForce f;
+            law_.forget_energy(c.state, f);
+            c.d += f.d_friction + f.d_rolling;
+            c.state = dem::ContactState{};
+          }
+          c.active = 0;
+          continue;
         }
-        c.active = 0;
-        continue;
+        const auto& ed = edges_.edges[c.edge];
+        Vec2 ve = c.p.N[0] * v_nodes_[node_slot_[ed[0]]] + c.p.N[1] * v_nodes_[node_slot_[ed[1]]];
+        if (ed[2] >= 0) ve += c.p.N[2] * v_nodes_[node_slot_[ed[2]]];
+        const Vec2 xd(P.x[i], P.y[i]);
+        const Vec2 lever = c.p.x - xd;  // from the disk centre to the contact point
+        const Vec2 t(-c.n.y(), c.n.x());
+        const Vec2 spin_v = P.omega[i] * Vec2(-lever.y(), lever.x());  // omega z x lever
+        const Vec2 dv = Vec2(P.vx[i], P.vy[i]) + spin_v - ve;
+        dem::ContactKinematics k;
+        k.delta = c.delta;
+        k.vn = dv.dot(c.n);
+        k.vt = dv.dot(t);
+        // Rolling: spin relative to the edge's own rotation rate (chord a -> b).
+        const Vec2 ab = x_nodes_[node_slot_[ed[1]]] - x_nodes_[node_slot_[ed[0]]];
+        const double w_edge =
+            cross(ab, v_nodes_[node_slot_[ed[1]]] - v_nodes_[node_slot_[ed[0]]]) / ab.squaredNorm();
+        k.wrel = P.omega[i] - w_edge;
+        k.m_eff = P.m[i];
+        k.r_eff = P.r[i];
+        // Full-step velocities for the dissipation integrals (see ContactKinematics).
+        const Vec2 vf = Vec2(P.vx[i] + hdt * P.fx[i] * P.inv_m[i], P.vy[i] + hdt * P.fy[i] * P.inv_m[i]);
+        const double wf = P.omega[i] + hdt * P.t[i] * P.inv_I[i];
+        const Vec2 dvf = vf + wf * Vec2(-lever.y(), lever.x()) - ve;
+        k.vn_full = dvf.dot(c.n);
+        k.vt_full = dvf.dot(t);
+        k.wrel_full = wf - w_edge;
+        const dem::ContactForce f = law_.force<true>(k, c.state, dt);
+        c.fn = f.fn;
+        c.ft = f.ft;
+        c.mr = f.mr;
+        c.force = f.fn * c.n + f.ft * t;
+        c.torque = cross(lever, c.force) + f.mr;
+        c.d += f.d_friction + f.d_viscous + f.d_rolling + f.d_bond;
+        c.broke = f.broke;
+        c.e_el = law_.elastic_energy(c.delta, c.state);
+        c.active = (f.fn != 0 || f.ft != 0 || c.state.bonded) ? 1 : 0;
       }
-      const auto& ed = edges_.edges[c.edge];
-      Vec2 ve = c.p.N[0] * v_nodes_[node_slot_[ed[0]]] + c.p.N[1] * v_nodes_[node_slot_[ed[1]]];
-      if (ed[2] >= 0) ve += c.p.N[2] * v_nodes_[node_slot_[ed[2]]];
-      const Vec2 xd(P.x[i], P.y[i]);
-      const Vec2 lever = c.p.x - xd;  // from the disk centre to the contact point
-      const Vec2 t(-c.n.y(), c.n.x());
-      const Vec2 spin_v = P.omega[i] * Vec2(-lever.y(), lever.x());  // omega z x lever
-      const Vec2 dv = Vec2(P.vx[i], P.vy[i]) + spin_v - ve;
-      dem::ContactKinematics k;
-      k.delta = c.delta;
-      k.vn = dv.dot(c.n);
-      k.vt = dv.dot(t);
-      // Rolling: spin relative to the edge's own rotation rate (chord a -> b).
-      const Vec2 ab = x_nodes_[node_slot_[ed[1]]] - x_nodes_[node_slot_[ed[0]]];
-      const double w_edge =
-          cross(ab, v_nodes_[node_slot_[ed[1]]] - v_nodes_[node_slot_[ed[0]]]) / ab.squaredNorm();
-      k.wrel = P.omega[i] - w_edge;
-      k.m_eff = P.m[i];
-      k.r_eff = P.r[i];
-      // Full-step velocities for the dissipation integrals (see ContactKinematics).
-      const Vec2 vf = Vec2(P.vx[i] + hdt * P.fx[i] * P.inv_m[i], P.vy[i] + hdt * P.fy[i] * P.inv_m[i]);
-      const double wf = P.omega[i] + hdt * P.t[i] * P.inv_I[i];
-      const Vec2 dvf = vf + wf * Vec2(-lever.y(), lever.x()) - ve;
-      k.vn_full = dvf.dot(c.n);
-      k.vt_full = dvf.dot(t);
-      k.wrel_full = wf - w_edge;
-      const dem::ContactForce f = law_.force<true>(k, c.state, dt);
-      c.fn = f.fn;
-      c.ft = f.ft;
-      c.mr = f.mr;
-      c.force = f.fn * c.n + f.ft * t;
-      c.torque = cross(lever, c.force) + f.mr;
-      c.d += f.d_friction + f.d_viscous + f.d_rolling + f.d_bond;
-      c.broke = f.broke;
-      c.e_el = law_.elastic_energy(c.delta, c.state);
-      c.active = (f.fn != 0 || f.ft != 0 || c.state.bonded) ? 1 : 0;
+    }
+    if (omp_get_thread_num() == 0) {
+      t_resolve = tb - ta;
+      t_force = omp_get_wtime() - tb;
     }
   }
   // Transfer in candidate order (serial: the same sums for any number of threads).
+  const double t_scatter = omp_get_wtime();
   for (const std::int32_t i : touched_) {
     P.ext_fx[i] = 0;
     P.ext_fy[i] = 0;
@@ -352,8 +369,8 @@ void SurfaceCoupling::narrow_phase(double dt) {
   }
   e_elastic_ = e_el;
   force_on_disks_ = fd;
-  timers_.detect += t1 - t0;
-  timers_.interface += omp_get_wtime() - t1;
+  timers_.detect += t_resolve;
+  timers_.interface += t_force + (omp_get_wtime() - t_scatter);
 }
 
 static void resolve_group(SurfaceCoupling::Candidate* c, int nc, const InterfaceEdges& in,
@@ -406,7 +423,8 @@ static void resolve_group(SurfaceCoupling::Candidate* c, int nc, const Interface
 
 void SurfaceCoupling::before_dem_forces(bool initial) {
   const double t0 = omp_get_wtime();
-  place_nodes(initial ? 1.0 : static_cast<double>(sub_ + 1) / opt_.substeps);
+  // The edge nodes stay at u_{n+1} during the DEM substeps of the FE step (see the header).
+  place_nodes();
   double moved2 = 0;
   for (std::size_t k = 0; k < x_nodes_.size(); ++k)
     moved2 = std::max(moved2, (x_nodes_[k] - x_broad_[k]).squaredNorm());
@@ -478,7 +496,7 @@ void SurfaceCoupling::prepare() {
                      core::fmt(fl) + " s of the interface nodes (FE limit " + core::fmt(fe_.critical_dt()) +
                      " s stiffened by the disk-edge springs, kn = " + core::fmt(opt_.law.kn) +
                      " N/m); allowed range (0, " + core::fmt(fl) + "]");
-  place_nodes(1.0);
+  place_nodes();
   broad_phase();
   check_start();
   std::fill(f_acc_.begin(), f_acc_.end(), 0.0);

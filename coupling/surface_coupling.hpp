@@ -5,12 +5,18 @@
 // Time loop (one FE step of size Dt = substeps * dt, leap-frog for both models):
 //   FE:  v_{n+1/2} = v_{n-1/2} + Dt a_n,  u_{n+1} = u_n + Dt v_{n+1/2}          (advance)
 //   DEM: `substeps` velocity-Verlet steps of dt. Before each DEM force evaluation the
-//        edge nodes are placed on the FE path u(t) = u_n + (t - t_n) v_{n+1/2} and move
-//        at v_{n+1/2}; the disk-edge forces go to the disks (particles.ext_*) and, with the
-//        opposite sign and the edge shape-function weights, to the edge nodes;
+//        disk-edge forces are computed with the edge nodes at u_{n+1}, moving at
+//        v_{n+1/2}; they go to the disks (particles.ext_*) and, with the opposite sign
+//        and the edge shape-function weights, to the edge nodes;
 //   FE:  a_{n+1} = M^-1 (F_ext + mean over the substeps of the edge-node forces - F_int)
 // so the FE receives the impulse the disks received. With substeps = 1 the total linear
 // momentum of both models is conserved to round-off.
+// Why the nodes are held at u_{n+1} rather than moved along u_n -> u_{n+1} during the
+// substeps: with the interpolated path, the mean force on a node is that of a position
+// c u_{n+1} + (1 - c) u_n, c = (n + 1) / (2n) < 1, and central differences with such a
+// lagging force have |lambda|^2 = 1 + (omega dt)^2 (1 - c) > 1 for the node on its
+// interface springs: a growth at any step size (seen with stiff bonded contacts).
+// Held at u_{n+1} (c = 1) the node sees plain central differences.
 //
 // Disk-edge contact (coupling/edge_contact.hpp): closest point of the edge to the disk
 // centre at parameter xi; overlap delta = r - d; normal from the edge point to the centre;
@@ -128,7 +134,7 @@ class SurfaceCoupling {
 
  private:
   void before_dem_forces(bool initial);
-  void place_nodes(double s);
+  void place_nodes();
   void broad_phase();
   void narrow_phase(double dt);
   void check_start() const;
