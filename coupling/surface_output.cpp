@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/run_meta.hpp"
+#include "dem/dem_writer.hpp"
 #include "fem/fe_output.hpp"
 
 namespace fdem::coupling {
@@ -15,18 +16,7 @@ SurfaceOutput::SurfaceOutput(const std::string& dir, const fem::FeModel& model,
       h5_((std::filesystem::create_directories(dir), dir + "/run.h5"), core::H5File::Mode::Create),
       xmf_(dir + "/run.xmf") {
   core::write_run_meta(h5_, "surface", case_path, case_text, threads);
-  const fem::Mesh& m = model.mesh();
-  std::vector<double> x(2 * m.nodes.size());
-  for (std::size_t n = 0; n < m.nodes.size(); ++n) { x[2 * n] = m.nodes[n][0]; x[2 * n + 1] = m.nodes[n][1]; }
-  h5_.write("/mesh/nodes", x, {m.nodes.size(), 2});
-  std::vector<std::int64_t> c(m.connectivity.begin(), m.connectivity.end());
-  h5_.write("/mesh/connectivity", c,
-            {static_cast<std::uint64_t>(m.n_elements()), static_cast<std::uint64_t>(m.npe())});
-  h5_.attribute("/mesh", "element_type", fem::element_name(m.type));
-  for (const auto& [name, s] : m.node_sets) {
-    std::vector<std::int64_t> v(s.begin(), s.end());
-    h5_.write("/mesh/node_sets/" + name, v, {v.size()});
-  }
+  fem::write_mesh(h5_, model);
   h5_.flush();
 }
 
@@ -77,74 +67,8 @@ core::XdmfGrid SurfaceOutput::write_mesh_fields(const std::string& g, const fem:
 
 std::vector<core::XdmfGrid> SurfaceOutput::write_disks(int k, const dem::DemSystem& dem,
                                                        const SurfaceCoupling& coupling) {
-  std::vector<core::XdmfGrid> grids;
-  const std::string g = "/particles/" + std::to_string(k);
-  const auto& p = dem.particles;
-  const std::size_t n = p.size();
-  // Id order, so that point k is the same disk at every output (as dem::DemWriter).
-  std::vector<std::int32_t> order(n), rank(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.id[a] < p.id[b]; });
-  for (std::size_t a = 0; a < n; ++a) rank[order[a]] = static_cast<std::int32_t>(a);
-  std::vector<double> pos(2 * n), vel(2 * n), rad(n), spin(n);
-  std::vector<std::int64_t> id(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    const auto i = order[a];
-    pos[2 * a] = p.x[i];
-    pos[2 * a + 1] = p.y[i];
-    vel[2 * a] = p.vx[i];
-    vel[2 * a + 1] = p.vy[i];
-    rad[a] = p.r[i];
-    spin[a] = p.omega[i];
-    id[a] = p.id[i];
-  }
-  h5_.write(g + "/position", pos, {n, 2});
-  h5_.write(g + "/velocity", vel, {n, 2});
-  h5_.write(g + "/radius", rad, {n});
-  h5_.write(g + "/spin", spin, {n});
-  h5_.write(g + "/id", id, {n});
-  h5_.attribute(g, "time", dem.time());
-  core::XdmfGrid pg;
-  pg.name = "particles";
-  pg.topology = "Polyvertex";
-  pg.n_cells = n;
-  pg.geometry_dataset = g + "/position";
-  pg.n_points = n;
-  pg.attributes = {{"radius", "Node", "Scalar", g + "/radius", {n}},
-                   {"velocity", "Node", "Vector", g + "/velocity", {n, 2}},
-                   {"spin", "Node", "Scalar", g + "/spin", {n}},
-                   {"id", "Node", "Scalar", g + "/id", {n}, "Int", 8}};
-  grids.push_back(pg);
-
-  const auto c = dem.contacts();
-  const std::size_t m = c.size();
-  const std::string cg = "/contacts/" + std::to_string(k);
-  std::vector<std::int64_t> pairs(2 * m);
-  std::vector<double> fn(m);
-  std::vector<std::uint8_t> bonded(m);
-  for (std::size_t q = 0; q < m; ++q) {
-    pairs[2 * q] = rank[c[q].i];
-    pairs[2 * q + 1] = rank[c[q].j];
-    fn[q] = c[q].fn;
-    bonded[q] = c[q].bonded;
-  }
-  h5_.write(cg + "/pairs", pairs, {m, 2});
-  h5_.write(cg + "/normal_force", fn, {m});
-  h5_.write(cg + "/bonded", bonded, {m});
-  if (m > 0) {
-    core::XdmfGrid cgd;
-    cgd.name = "contacts";
-    cgd.topology = "Polyline";
-    cgd.n_cells = m;
-    cgd.nodes_per_cell = 2;
-    cgd.topology_dataset = cg + "/pairs";
-    cgd.geometry_dataset = g + "/position";
-    cgd.n_points = n;
-    cgd.attributes = {{"normal_force", "Cell", "Scalar", cg + "/normal_force", {m}},
-                      {"bonded", "Cell", "Scalar", cg + "/bonded", {m}, "UChar", 1}};
-    grids.push_back(cgd);
-  }
-
+  std::vector<std::int32_t> rank;
+  std::vector<core::XdmfGrid> grids = dem::write_disks(h5_, k, dem, true, &rank);
   const auto ec = coupling.contacts();
   const std::size_t me = ec.size();
   const std::string ig = "/interface/" + std::to_string(k);

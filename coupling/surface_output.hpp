@@ -4,13 +4,13 @@
 // collection has, at each step, a spatial collection of three grids (the deformed mesh,
 // the disks as points, the disk-disk contacts as lines), so ParaView shows them together.
 //   /meta                                   run attributes (core::write_run_meta)
-//   /mesh/nodes (n,2), /mesh/connectivity (e,npe), /mesh/node_sets/<name>
+//   /mesh/nodes (n,2), /mesh/connectivity (e,npe), gauss_points, node_sets/<name> (fem::write_mesh)
 //   /series/<name>                          1-D, one entry per series() call
 //   /fields/<k>/position (n,2)              deformed node positions (the grid geometry)
 //   /fields/<k>/displacement, velocity (n,2)
 //   /fields/<k>/cell/{sxx,syy,sxy,von_mises} (e)   element averages of the Gauss points
-//   /particles/<k>/{id, position, velocity, radius, spin}    in id order
-//   /contacts/<k>/{pairs, normal_force, bonded}              pairs index /particles/<k>
+//   /particles/<k>/{id, position, velocity, radius, spin}    in id order (dem::write_disks)
+//   /contacts/<k>/{pairs, normal_force, tangential_force, bonded}  pairs index /particles/<k>
 //   /interface/<k>/{point, normal_force, bonded}             disk-edge contacts
 // attribute time on /fields/<k> and /particles/<k>. Flushed and re-indexed after every
 // snapshot, so an interrupted or failed run stays readable.

@@ -19,8 +19,9 @@ void DemWriter::series(const std::vector<std::pair<std::string, double>>& row) {
   for (const auto& [name, v] : row) file_.append("/series/" + name, v);
 }
 
-void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
-  const int k = static_cast<int>(steps_.size());
+std::vector<core::XdmfGrid> write_disks(core::H5File& h5, int k, const DemSystem& s,
+                                        bool with_contacts, std::vector<std::int32_t>* rank_out) {
+  std::vector<core::XdmfGrid> grids;
   const std::string g = "/particles/" + std::to_string(k);
   const auto& p = s.particles;
   const std::size_t n = p.size();
@@ -41,16 +42,14 @@ void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
     spin[a] = p.omega[i];
     id[a] = p.id[i];
   }
-  file_.write(g + "/position", pos, {n, 2});
-  file_.write(g + "/velocity", vel, {n, 2});
-  file_.write(g + "/radius", rad, {n});
-  file_.write(g + "/spin", spin, {n});
-  file_.write(g + "/id", id, {n});
-  file_.attribute(g, "time", s.time());
-  file_.attribute(g, "step", static_cast<std::int64_t>(s.steps()));
+  h5.write(g + "/position", pos, {n, 2});
+  h5.write(g + "/velocity", vel, {n, 2});
+  h5.write(g + "/radius", rad, {n});
+  h5.write(g + "/spin", spin, {n});
+  h5.write(g + "/id", id, {n});
+  h5.attribute(g, "time", s.time());
+  h5.attribute(g, "step", static_cast<std::int64_t>(s.steps()));
 
-  core::XdmfStep step;
-  step.time = s.time();
   core::XdmfGrid pg;
   pg.name = "particles";
   pg.topology = "Polyvertex";
@@ -62,7 +61,7 @@ void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
                    {"velocity", "Node", "Vector", g + "/velocity", {n, 2}},
                    {"spin", "Node", "Scalar", g + "/spin", {n}},
                    {"id", "Node", "Scalar", g + "/id", {n}, "Int", 8}};
-  step.grids.push_back(pg);
+  grids.push_back(pg);
 
   if (with_contacts) {
     const auto c = s.contacts();
@@ -78,10 +77,10 @@ void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
       ft[q] = c[q].ft;
       bonded[q] = c[q].bonded;
     }
-    file_.write(cg + "/pairs", pairs, {m, 2});
-    file_.write(cg + "/normal_force", fn, {m});
-    file_.write(cg + "/tangential_force", ft, {m});
-    file_.write(cg + "/bonded", bonded, {m});
+    h5.write(cg + "/pairs", pairs, {m, 2});
+    h5.write(cg + "/normal_force", fn, {m});
+    h5.write(cg + "/tangential_force", ft, {m});
+    h5.write(cg + "/bonded", bonded, {m});
     if (m > 0) {
       core::XdmfGrid cgd;
       cgd.name = "contacts";
@@ -94,9 +93,18 @@ void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
       cgd.attributes = {{"normal_force", "Cell", "Scalar", cg + "/normal_force", {m}},
                         {"tangential_force", "Cell", "Scalar", cg + "/tangential_force", {m}},
                         {"bonded", "Cell", "Scalar", cg + "/bonded", {m}, "UChar", 1}};
-      step.grids.push_back(cgd);
+      grids.push_back(cgd);
     }
   }
+  if (rank_out) *rank_out = std::move(rank);
+  return grids;
+}
+
+
+void DemWriter::snapshot(const DemSystem& s, bool with_contacts) {
+  core::XdmfStep step;
+  step.time = s.time();
+  step.grids = write_disks(file_, static_cast<int>(steps_.size()), s, with_contacts);
   steps_.push_back(step);
   file_.flush();
   core::write_xdmf(xmf_path_, std::filesystem::path(file_.path()).filename().string(), steps_);

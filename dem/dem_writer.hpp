@@ -16,6 +16,14 @@
 
 namespace fdem::dem {
 
+// Writes the disks of output k in id order to /particles/<k> (and, if asked, their
+// contacts to /contacts/<k>) and returns their XDMF grids. `rank`, if given, receives the
+// output row of each disk (storage index -> row), for datasets that index the disks.
+// Shared by DemWriter and the coupled writers.
+std::vector<core::XdmfGrid> write_disks(core::H5File& h5, int k, const DemSystem& s,
+                                        bool with_contacts,
+                                        std::vector<std::int32_t>* rank = nullptr);
+
 class DemWriter {
  public:
   // Creates dir/run.h5 and dir/run.xmf.

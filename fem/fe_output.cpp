@@ -19,20 +19,15 @@ double strain_invariant(const Vec4& e) {
   return std::sqrt(0.5 * (a * a + b * b + c * c + 2 * e[2] * e[2]));
 }
 
-FeOutput::FeOutput(const std::string& dir, const FeModel& model, const std::string& case_path,
-                   const std::string& case_text, int threads)
-    : model_(&model),
-      h5_((std::filesystem::create_directories(dir), dir + "/run.h5"), core::H5File::Mode::Create),
-      xmf_(dir + "/run.xmf") {
-  core::write_run_meta(h5_, "fem", case_path, case_text, threads);
+void write_mesh(core::H5File& h5, const FeModel& model) {
   const Mesh& m = model.mesh();
   std::vector<double> x(2 * m.nodes.size());
   for (std::size_t n = 0; n < m.nodes.size(); ++n) { x[2 * n] = m.nodes[n][0]; x[2 * n + 1] = m.nodes[n][1]; }
-  h5_.write("/mesh/nodes", x, {m.nodes.size(), 2});
+  h5.write("/mesh/nodes", x, {m.nodes.size(), 2});
   std::vector<std::int64_t> c(m.connectivity.begin(), m.connectivity.end());
-  h5_.write("/mesh/connectivity", c,
+  h5.write("/mesh/connectivity", c,
             {static_cast<std::uint64_t>(m.n_elements()), static_cast<std::uint64_t>(m.npe())});
-  h5_.attribute("/mesh", "element_type", element_name(m.type));
+  h5.attribute("/mesh", "element_type", element_name(m.type));
   std::vector<double> gp(static_cast<std::size_t>(model.n_points()) * 2);
   for (int e = 0; e < model.n_elements(); ++e)
     for (int g = 0; g < model.ngp(); ++g) {
@@ -40,13 +35,22 @@ FeOutput::FeOutput(const std::string& dir, const FeModel& model, const std::stri
       gp[2 * (static_cast<std::size_t>(e) * model.ngp() + g)] = p[0];
       gp[2 * (static_cast<std::size_t>(e) * model.ngp() + g) + 1] = p[1];
     }
-  h5_.write("/mesh/gauss_points", gp,
+  h5.write("/mesh/gauss_points", gp,
             {static_cast<std::uint64_t>(model.n_elements()), static_cast<std::uint64_t>(model.ngp()), 2});
-  h5_.attribute("/mesh", "gauss_points", static_cast<std::int64_t>(model.ngp()));
+  h5.attribute("/mesh", "gauss_points", static_cast<std::int64_t>(model.ngp()));
   for (const auto& [name, s] : m.node_sets) {
     std::vector<std::int64_t> v(s.begin(), s.end());
-    h5_.write("/mesh/node_sets/" + name, v, {v.size()});
+    h5.write("/mesh/node_sets/" + name, v, {v.size()});
   }
+}
+
+FeOutput::FeOutput(const std::string& dir, const FeModel& model, const std::string& case_path,
+                   const std::string& case_text, int threads)
+    : model_(&model),
+      h5_((std::filesystem::create_directories(dir), dir + "/run.h5"), core::H5File::Mode::Create),
+      xmf_(dir + "/run.xmf") {
+  core::write_run_meta(h5_, "fem", case_path, case_text, threads);
+  write_mesh(h5_, model);
 }
 
 void FeOutput::write_fields(double time, std::span<const double> u, std::span<const double> v,

@@ -22,6 +22,10 @@
 
 namespace fdem::fem {
 
+// Writes /mesh (nodes, connectivity, element type, Gauss points, node sets) to h5.
+// Shared by FeOutput and the coupled writers.
+void write_mesh(core::H5File& h5, const FeModel& model);
+
 class FeOutput {
  public:
   // Creates dir/run.h5 and dir/run.xmf, writes /meta and /mesh.
