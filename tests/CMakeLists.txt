@@ -14,6 +14,21 @@ function(fdem_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# fdem_test_folder(PREFIX LIBS a b): every test_*.cpp of the calling folder is one test
+# executable PREFIX_<file>; files named test_long_*.cpp are labelled `long`.
+function(fdem_test_folder prefix)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    if(name MATCHES "^test_long_")
+      fdem_test(${prefix}_${name} SOURCES ${src} LIBS ${T_LIBS} LABEL long)
+    else()
+      fdem_test(${prefix}_${name} SOURCES ${src} LIBS ${T_LIBS})
+    endif()
+  endforeach()
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(dem)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)

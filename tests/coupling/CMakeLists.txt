@@ -1,22 +1,7 @@
-# Every tests/coupling/test_*.cpp is one test executable (surface coupling); files named
-# test_long_*.cpp are labelled `long`. The FE² tests live in fe2/.
-file(GLOB coupling_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-# The case tests run `fdem run`'s runner: they link fdem_cases (lines below the loop).
-list(FILTER coupling_tests EXCLUDE REGEX "surface_cases\\.cpp$")
-foreach(src ${coupling_tests})
-  get_filename_component(name ${src} NAME_WE)
-  if(name MATCHES "^test_long_")
-    fdem_test(coupling_${name} SOURCES ${src} LIBS fdem_coupling LABEL long)
-  else()
-    fdem_test(coupling_${name} SOURCES ${src} LIBS fdem_coupling)
-  endif()
-endforeach()
-if(TARGET fdem_cases AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_surface_cases.cpp)
-  fdem_test(coupling_test_surface_cases SOURCES test_surface_cases.cpp LIBS fdem_cases)
-endif()
-if(TARGET fdem_cases AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_long_surface_cases.cpp)
-  fdem_test(coupling_test_long_surface_cases SOURCES test_long_surface_cases.cpp LIBS fdem_cases LABEL long)
-endif()
+# Every tests/coupling/test_*.cpp is one test executable (surface coupling; the case tests
+# drive `fdem run`'s runner, hence fdem_cases); test_long_*.cpp files are labelled `long`.
+# The FE² tests live in fe2/.
+fdem_test_folder(coupling LIBS fdem_cases)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fe2/CMakeLists.txt)
   add_subdirectory(fe2)
 endif()

@@ -1,14 +1,6 @@
-# Every tests/dem/test_*.cpp is one test executable (its tests registered one by one).
-# Files named test_long_*.cpp are labelled `long` (not run by default).
-file(GLOB dem_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${dem_tests})
-  get_filename_component(name ${src} NAME_WE)
-  if(name MATCHES "^test_long_")
-    fdem_test(dem_${name} SOURCES ${src} LIBS fdem_cases LABEL long)
-  else()
-    fdem_test(dem_${name} SOURCES ${src} LIBS fdem_cases)
-  endif()
-endforeach()
+# Every tests/dem/test_*.cpp is one test executable (its tests registered one by one);
+# test_long_*.cpp files are labelled `long` (not run by default).
+fdem_test_folder(dem LIBS fdem_cases)
 
 # Ctrl-C and SIGTERM keep the output valid (the default case, stopped after 3 s).
 foreach(sig INT TERM)
