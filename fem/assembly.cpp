@@ -44,6 +44,21 @@ int internal_force(const FeModel& m, std::span<const double> du,
   const int ne = m.n_elements(), npe = m.npe(), ngp = m.ngp();
   const bool want = !tangents.empty();
   int failed = 0;
+  // Expensive materials (FE² RVEs): first every Gauss point on its own, dynamic schedule
+  // (one costly update per thread at a time, whatever the element count); the element
+  // loop below then only reads the responses. Each point writes its own slot: the
+  // results do not depend on the schedule or the number of threads.
+  bool expensive = false;
+  for (const auto& mat : m.materials()) expensive = expensive || mat->expensive_update();
+  if (expensive) {
+    const int np = ne * ngp;
+    buf.responses.resize(np);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < np; ++k) {
+      const int e = k / ngp, g = k % ngp;
+      buf.responses[k] = m.material(e).update(displacement_gradient(m, du, e, g), conv[k], trial[k], want);
+    }
+  }
 #pragma omp parallel for schedule(static) reduction(+ : failed) if (ne > kParallelElements)
   for (int e = 0; e < ne; ++e) {
     double* fe = &buf.data[static_cast<std::size_t>(e) * npe * 2];
@@ -51,8 +66,8 @@ int internal_force(const FeModel& m, std::span<const double> du,
     const Material& mat = m.material(e);
     for (int g = 0; g < ngp; ++g) {
       const std::size_t k = static_cast<std::size_t>(e) * ngp + g;
-      const Mat2 dH = displacement_gradient(m, du, e, g);
-      const MaterialResponse r = mat.update(dH, conv[k], trial[k], want);
+      const MaterialResponse r = expensive ? buf.responses[k]
+                                           : mat.update(displacement_gradient(m, du, e, g), conv[k], trial[k], want);
       if (!r.ok || !std::isfinite(r.stress.sum())) ++failed;
       if (want) tangents[k] = r.tangent;
       // f_a = int B_a^T sigma dA: (dNa/dx sxx + dNa/dy sxy, dNa/dx sxy + dNa/dy syy)

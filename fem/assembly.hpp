@@ -14,6 +14,7 @@ namespace fdem::fem {
 // Per-element scratch of the force loops (n_elements * npe * 2 doubles).
 struct ElementBuffer {
   std::vector<double> data;
+  std::vector<MaterialResponse> responses;  // per Gauss point, for expensive materials
   void resize_for(const FeModel& m) {
     data.resize(static_cast<std::size_t>(m.n_elements()) * m.npe() * 2);
   }

@@ -53,6 +53,9 @@ class Material {
   virtual Mat3 elastic_tangent() const = 0;
   virtual bool symmetric_tangent() const { return true; }
   virtual bool is_linear_elastic() const { return false; }
+  // An update that costs far more than an element's arithmetic (the FE² RVE material): the
+  // force loop then updates Gauss points one by one in parallel with a dynamic schedule.
+  virtual bool expensive_update() const { return false; }
   virtual double density() const = 0;
   // Largest elastic wave modulus rho c^2 (P-wave), for the stable step.
   virtual double wave_modulus() const = 0;

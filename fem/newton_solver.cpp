@@ -165,6 +165,20 @@ NewtonStepReport NewtonSolver::step() {
   }
 }
 
+void NewtonSolver::restore(double t, double next_dt, std::span<const double> u,
+                           std::span<const double> f_int, std::span<const MaterialState> states) {
+  if (u.size() != u_.size() || f_int.size() != fint_conv_.size() || states.size() != conv_.size())
+    throw InputError("Newton restart: the saved state does not match the model (" +
+                     std::to_string(u.size() / 2) + " nodes, " + std::to_string(states.size()) +
+                     " Gauss points saved)");
+  t_ = t;
+  dt_ = next_dt;
+  u_.assign(u.begin(), u.end());
+  fint_conv_.assign(f_int.begin(), f_int.end());
+  conv_.assign(states.begin(), states.end());
+  trial_ = conv_;
+}
+
 void NewtonSolver::run(const std::function<void(const NewtonStepReport&)>& on_step) {
   while (!finished()) {
     const auto r = step();

@@ -57,6 +57,12 @@ class NewtonSolver {
   std::span<const MaterialState> states() const { return conv_; }
   // Initial (e.g. geostatic) states; call before the first step.
   std::span<MaterialState> initial_states() { return conv_; }
+  // Restart (FE² checkpoints): the converged state at pseudo-time t (displacement,
+  // internal force, material states) and the size of the next step, as saved from
+  // time(), displacement(), internal_force(), states() and next_dt().
+  void restore(double t, double next_dt, std::span<const double> u, std::span<const double> f_int,
+               std::span<const MaterialState> states);
+  double next_dt() const { return dt_; }
   const FeModel& model() const { return *model_; }
   const AssembledLoads& loads() const { return loads_; }
   // Optional log of every iteration ("t=... it=... |R|=... |du|=...").

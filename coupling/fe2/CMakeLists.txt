@@ -1,0 +1,12 @@
+# FE² multiscale module (DESIGN.md §6): a periodic DEM RVE as the material of every Gauss
+# point of a quasi-static FE model. Depends on dem/ and fem/ (and core/ through them).
+add_library(fdem_fe2
+  rve_snapshot.cpp
+  rve_solve.cpp
+  rve_tangent.cpp
+  rve_preparation.cpp
+  rve_material.cpp
+  fe2_checkpoint.cpp)
+target_link_libraries(fdem_fe2 PUBLIC fdem_dem fdem_fem)
+find_package(OpenMP REQUIRED)
+target_link_libraries(fdem_fe2 PUBLIC OpenMP::OpenMP_CXX)

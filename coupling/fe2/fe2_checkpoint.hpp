@@ -1,0 +1,30 @@
+#pragma once
+// Checkpoint of the whole multiscale state (DESIGN.md §6): the converged FE state of the
+// Newton solver and every Gauss point's converged RVE, in one HDF5 file (core::H5File):
+//   /checkpoint                attributes: t, next_dt, step, n_points
+//   /checkpoint/u, /checkpoint/f_int                         (n_dofs)
+//   /checkpoint/states/{stress,strain,plastic_strain} (np,4), eq_plastic_strain (np),
+//                      slot (np), regime (np)
+//   /checkpoint/rve/particle_offset (np+1), particle_id (N), particle_data (N,13)
+//        columns x y vx vy theta omega r m inv_m inv_I fx fy t
+//   /checkpoint/rve/history_offset (np+1), history_ids (M,2), history_ut (M),
+//        history_theta_r (M), history_bonded (M)
+//   /checkpoint/rve/cell (np,4), broken_bonds (np), info (np,15)
+//        columns tangent (9, row-major) coordination broken_fraction unbalanced inertia steps ok
+// Doubles are stored exactly, and the RVEs are rebuilt the way a commit rebuilds them, so
+// a restarted run continues with the same bits as an uninterrupted one.
+#include <string>
+
+#include "coupling/fe2/rve_material.hpp"
+#include "fem/newton_solver.hpp"
+
+namespace fdem::fe2 {
+
+void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
+                      const RveMaterial& material, long long step);
+// Restores the solver and the material (attached to the same model); returns the step.
+// `where` names the input in errors (a file that is not a checkpoint of this model).
+long long read_checkpoint(const std::string& path, fem::NewtonSolver& solver, RveMaterial& material,
+                          const std::string& where);
+
+}  // namespace fdem::fe2

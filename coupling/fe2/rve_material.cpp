@@ -1,0 +1,172 @@
+#include "coupling/fe2/rve_material.hpp"
+
+#include <omp.h>
+
+#include "core/error.hpp"
+#include "coupling/fe2/rve_tangent.hpp"
+
+namespace fdem::fe2 {
+
+namespace {
+// Coordination number 2 N_c / N over active contacts, from the per-pair forces.
+double coordination(const dem::DemSystem& s) {
+  const auto& pl = s.pairs();
+  std::int64_t nc = 0;
+  for (std::size_t k = 0; k < pl.size(); ++k) nc += (pl.fx[k] != 0.0 || pl.fy[k] != 0.0);
+  return 2.0 * static_cast<double>(nc) / static_cast<double>(s.particles.size());
+}
+fem::Vec4 voigt4(const Mat2& s) { return {s(0, 0), s(1, 1), 0.5 * (s(0, 1) + s(1, 0)), 0.0}; }
+}  // namespace
+
+RveMaterial::RveMaterial(RveSnapshot initial, RveMaterialOptions options)
+    : initial_(std::move(initial)), options_(options), store_(std::make_unique<Store>()) {
+  // The initial state's stress, tangent and internal variables, from a built copy.
+  dem::DemSystem s = build_rve(initial_, options_.model);
+  s.run(1);  // per-pair forces consistent with the history (the copy is discarded)
+  initial_stress_ = s.stress();
+  initial_info_.tangent = network_tangent(s);
+  initial_info_.coordination = coordination(s);
+  RveScratch sc;
+  initial_info_.unbalanced = unbalanced_ratio(s, sc);
+  initial_bonds_ = s.bonded_count();
+  if (options_.tangent == TangentKind::Perturbation) {
+    // First perturbation tangent from the initial state.
+    RvePointInfo info;
+    dem::DemSystem w = build_rve(initial_, options_.model);
+    RveMaterialOptions o = options_;
+    for (int c = 0; c < 3; ++c) {
+      Mat2 E = Mat2::Zero();
+      if (c == 0) E(0, 0) = 1; else if (c == 1) E(1, 1) = 1; else E(0, 1) = E(1, 0) = 0.5;
+      w = build_rve(initial_, options_.model);
+      auto rep = solve_increment(w, options_.perturbation * E, options_.solve, sc);
+      const fem::Vec4 ds = (voigt4(rep.stress) - voigt4(initial_stress_)) / options_.perturbation;
+      initial_info_.tangent.col(c) = ds.head<3>();
+    }
+  }
+}
+
+void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState> states) {
+  const std::int64_t np = model.n_points();
+  owned_.assign(np, 0);
+  auto& st = *store_;
+  st.conv.assign(np, dem::DemSystem{});
+  st.conv_snap.assign(np, RveSnapshot{});
+  st.trial.assign(np, RveSnapshot{});
+  st.conv_info.assign(np, RvePointInfo{});
+  st.trial_info.assign(np, RvePointInfo{});
+  st.solves.assign(np, 0);
+  const fem::Vec4 s0 = voigt4(initial_stress_);
+  for (int e = 0; e < model.n_elements(); ++e) {
+    if (&model.material(e) != this) continue;
+    for (int g = 0; g < model.ngp(); ++g) {
+      const std::int64_t k = static_cast<std::int64_t>(e) * model.ngp() + g;
+      owned_[k] = 1;
+      st.conv[k] = build_rve(initial_, options_.model);
+      st.conv_snap[k] = initial_;
+      st.trial[k] = initial_;
+      st.conv_info[k] = st.trial_info[k] = initial_info_;
+      states[k].slot = k;
+      states[k].stress = s0;
+    }
+  }
+  const int nt = omp_get_max_threads();
+  st.work.assign(nt, build_rve(initial_, options_.model));
+  st.scratch.assign(nt, RveScratch{});
+}
+
+void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePointInfo& info) {
+  auto& st = *store_;
+  st.conv[k] = build_rve(snap, options_.model);
+  st.conv_snap[k] = snap;
+  st.trial[k] = snap;
+  st.conv_info[k] = st.trial_info[k] = info;
+}
+
+Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
+                        std::int64_t broken_before) const {
+  const auto rep = solve_increment(s, dH, options_.solve, sc);
+  info.ok = rep.ok;
+  info.unbalanced = rep.unbalanced;
+  info.inertia = rep.inertia;
+  info.steps = rep.deform_steps + rep.relax_steps;
+  info.coordination = coordination(s);
+  info.broken_fraction = initial_bonds_ > 0
+                             ? static_cast<double>(broken_before + s.broken_bonds()) / static_cast<double>(initial_bonds_)
+                             : 0.0;
+  info.tangent = network_tangent(s);
+  return rep.stress;
+}
+
+fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialState& converged,
+                                          fem::MaterialState& trial, bool want_tangent) const {
+  fem::MaterialResponse r;
+  const std::int64_t k = converged.slot;
+  Store& st = *store_;
+  trial = converged;
+  if (!has(k)) {  // a state this material did not attach: a programming error, not input
+    r.ok = false;
+    return r;
+  }
+  if (dH.isZero(0.0)) {
+    // The converged state is in equilibrium: the response is known without a solve.
+    trial.regime = 0;
+    r.stress = converged.stress.head<3>();
+    r.tangent = st.conv_info[k].tangent;
+    st.trial_info[k] = st.conv_info[k];
+    return r;
+  }
+  const int tid = omp_get_thread_num();
+  dem::DemSystem& w = st.work[tid];
+  RveScratch& sc = st.scratch[tid];
+  w = st.conv[k];  // copy-assignment reuses the workspace's buffers
+  RvePointInfo& info = st.trial_info[k];
+  const Mat2 sig = solve(w, dH, info, sc, st.conv_snap[k].broken_bonds);
+  ++st.solves[k];
+  take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
+  trial.stress = voigt4(sig);
+  const Vec3 de = fem::strain_increment(dH);
+  trial.strain.head<3>() += de;
+  trial.regime = 1;
+  r.stress = trial.stress.head<3>();
+  r.ok = info.ok;
+  if (want_tangent && options_.tangent == TangentKind::Perturbation && info.ok) {
+    // Three more solves from the converged state, dH + h E_c (eps_xx, eps_yy, gamma_xy).
+    RvePointInfo pinfo;
+    for (int c = 0; c < 3; ++c) {
+      Mat2 E = Mat2::Zero();
+      if (c == 0) E(0, 0) = 1; else if (c == 1) E(1, 1) = 1; else E(0, 1) = E(1, 0) = 0.5;
+      w = st.conv[k];
+      const Mat2 sp = solve(w, dH + options_.perturbation * E, pinfo, sc, 0);
+      ++st.solves[k];
+      info.tangent.col(c) = (voigt4(sp) - voigt4(sig)).head<3>() / options_.perturbation;
+    }
+  }
+  r.tangent = info.tangent;
+  return r;
+}
+
+void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& converged) const {
+  const std::int64_t k = trial.slot;
+  converged = trial;
+  if (!has(k) || trial.regime != 1) return;
+  Store& st = *store_;
+  st.conv_snap[k] = st.trial[k];
+  st.conv[k] = build_rve(st.conv_snap[k], options_.model);
+  st.conv_info[k] = st.trial_info[k];
+  converged.regime = 0;
+}
+
+std::vector<std::pair<std::int64_t, RvePointInfo>> RveMaterial::failures() const {
+  std::vector<std::pair<std::int64_t, RvePointInfo>> out;
+  for (std::int64_t k = 0; k < n_slots(); ++k)
+    if (owned_[k] && !store_->trial_info[k].ok) out.emplace_back(k, store_->trial_info[k]);
+  return out;
+}
+
+std::int64_t RveMaterial::solves() const {
+  std::int64_t n = 0;
+  for (auto v : store_->solves) n += v;
+  return n;
+}
+
+}  // namespace fdem::fe2

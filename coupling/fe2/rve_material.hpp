@@ -1,0 +1,109 @@
+#pragma once
+// The FE² material (DESIGN.md §6): a periodic DEM RVE at every Gauss point, behind the
+// fem::Material interface so that the quasi-static Newton solver drives it like any other
+// material. The heavy state lives in the material's own store, found through
+// MaterialState::slot (the Gauss point's global index e * ngp + g):
+//   converged[k]  a prepared DemSystem in the last converged state (rebuilt from its
+//                 snapshot at every commit, see rve_snapshot.hpp),
+//   trial[k]      the snapshot the last update produced.
+// update() copies converged[k] into the calling thread's workspace (no allocation once
+// the workspace has grown), runs the strain-driven solve (rve_solve.hpp) with the whole
+// increment dH of the step, and stores the trial snapshot: every Newton iteration starts
+// again from the converged state, so rejected iterates never touch an RVE's history.
+// update() is const and each call touches only slot k and its thread's workspace, so the
+// FE loop runs Gauss points in parallel (expensive_update(): dynamic schedule).
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coupling/fe2/rve_snapshot.hpp"
+#include "coupling/fe2/rve_solve.hpp"
+#include "fem/material.hpp"
+#include "fem/model.hpp"
+
+namespace fdem::fe2 {
+
+enum class TangentKind { Network, Perturbation };
+
+struct RveMaterialOptions {
+  RveModel model;
+  RveSolveOptions solve;
+  TangentKind tangent = TangentKind::Network;
+  double perturbation = 1e-5;  // strain of each perturbation solve
+  double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
+};
+
+// Per-Gauss-point internal variables (output, failure report).
+struct RvePointInfo {
+  Mat3 tangent = Mat3::Zero();
+  double coordination = 0;      // 2 contacts / disks
+  double broken_fraction = 0;   // broken bonds / bonds of the prepared RVE
+  double unbalanced = 0;        // unbalanced force ratio at the end of the solve
+  double inertia = 0;           // inertia number of the deformation phase
+  std::int64_t steps = 0;       // DEM steps of the solve (deformation + relaxation)
+  bool ok = true;
+};
+
+class RveMaterial final : public fem::Material {
+ public:
+  // `initial`: the prepared RVE (see rve_preparation.hpp), copied to every Gauss point.
+  RveMaterial(RveSnapshot initial, RveMaterialOptions options);
+
+  std::string name() const override { return "rve"; }
+  fem::MaterialResponse update(const Mat2& dH, const fem::MaterialState& converged,
+                               fem::MaterialState& trial, bool want_tangent) const override;
+  void commit(const fem::MaterialState& trial, fem::MaterialState& converged) const override;
+  Mat3 elastic_tangent() const override { return initial_info_.tangent; }
+  bool symmetric_tangent() const override { return options_.tangent == TangentKind::Network; }
+  bool expensive_update() const override { return true; }
+  double density() const override { return options_.density; }
+  double wave_modulus() const override { return initial_info_.tangent(0, 0); }
+
+  // Creates the RVEs of the Gauss points of the elements that use this material and sets
+  // their initial states (slot, stress of the prepared RVE). Sizes the per-thread
+  // workspaces for omp_get_max_threads().
+  void attach(const fem::FeModel& model, std::span<fem::MaterialState> states);
+  // Restart: replaces the converged RVE of slot k and its internal variables.
+  void restore(std::int64_t k, const RveSnapshot& snap, const RvePointInfo& info);
+
+  const RveMaterialOptions& options() const { return options_; }
+  const RveSnapshot& initial() const { return initial_; }
+  const RvePointInfo& initial_info() const { return initial_info_; }
+  Mat2 initial_stress() const { return initial_stress_; }
+  std::int64_t initial_bonds() const { return initial_bonds_; }
+  bool has(std::int64_t k) const { return k >= 0 && k < static_cast<std::int64_t>(owned_.size()) && owned_[k]; }
+  const dem::DemSystem& converged(std::int64_t k) const { return store_->conv[k]; }
+  const RvePointInfo& converged_info(std::int64_t k) const { return store_->conv_info[k]; }
+  // Snapshot of the converged state of slot k (checkpoint, RVE output).
+  RveSnapshot converged_snapshot(std::int64_t k) const { return store_->conv_snap[k]; }
+  std::int64_t n_slots() const { return static_cast<std::int64_t>(owned_.size()); }
+  // Gauss points whose last update failed (cleared at commit): slot and info.
+  std::vector<std::pair<std::int64_t, RvePointInfo>> failures() const;
+  // Totals since attach (benchmark): RVE solves and DEM steps.
+  std::int64_t solves() const;
+
+  // The stand-alone solve of one RVE (what update() does for one Gauss point): from
+  // `state` (a built RVE), increment dH; fills info and returns the stress.
+  Mat2 solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
+             std::int64_t broken_before) const;
+
+ private:
+  struct Store {
+    std::vector<dem::DemSystem> conv;
+    std::vector<RveSnapshot> conv_snap, trial;
+    std::vector<RvePointInfo> conv_info, trial_info;
+    std::vector<dem::DemSystem> work;  // one per thread
+    std::vector<RveScratch> scratch;   // one per thread
+    std::vector<std::int64_t> solves;  // per slot (summed in slot order)
+  };
+  RveSnapshot initial_;
+  RveMaterialOptions options_;
+  RvePointInfo initial_info_;
+  Mat2 initial_stress_ = Mat2::Zero();
+  std::int64_t initial_bonds_ = 0;
+  std::vector<char> owned_;
+  std::unique_ptr<Store> store_;  // mutable through the pointer: update() is const
+};
+
+}  // namespace fdem::fe2
