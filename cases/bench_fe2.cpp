@@ -1,0 +1,162 @@
+// `fdem bench fe2 [--threads N] [--rves M] [--no-cylinder]` (DESIGN.md §8): prints key=value
+//   rve_solves_per_s    strain-increment solves of 400-disk RVEs, M RVEs (Gauss points of a
+//                       Q8 patch under homogeneous strain) in parallel, with 1 and N threads
+//   speedup             solves/s with N threads over 1 thread
+//   newton_iteration_s  one Newton iteration (RVE updates + tangent + linear solve) on the
+//                       full hollow-cylinder mesh (400 Q8, 1600 RVEs) with N threads
+//   identical_1_vs_N_threads  yes if every stress has the same bits
+// The RVE is the hollow-cylinder case's (cases/fe2_hollow_cylinder), prepared once and
+// cached in out/bench_fe2/.
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cases/run_options.hpp"
+#include "core/error.hpp"
+#include "coupling/fe2/rve_material.hpp"
+#include "coupling/fe2/rve_preparation.hpp"
+#include "fem/assembly.hpp"
+#include "fem/mesh_generators.hpp"
+#include "fem/newton_solver.hpp"
+
+namespace fdem::cases {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The micro parameters of cases/fe2_hollow_cylinder (see its README).
+fe2::RveMaterialOptions bench_options(const dem::Particles& p) {
+  fe2::RveMaterialOptions o;
+  auto& c = o.model.contact;
+  c.kn = 1e8;  // kappa = kn / sigma0 = 1000 at sigma0 = 100 kPa
+  c.kt = 5e7;
+  c.mu = 0.5;
+  c.bond_normal_strength = 0.1 * 1e5 * 1.5e-3;  // 0.1 sigma0 d_mean
+  c.bond_shear_strength = 0.1 * 1e5 * 1.5e-3;
+  dem::DemSystem tmp;
+  tmp.particles = p;
+  tmp.law = dem::ContactLaw(c);
+  o.model.dt = 0.5 * tmp.stable_time_step();
+  o.model.skin = 0.4 * 0.5 * fe2::mean_diameter(p);
+  o.model.local_damping = 0.5;
+  return o;
+}
+
+double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+}  // namespace
+
+int bench_fe2(int argc, char** argv) {
+  int threads = 2, rves = 32;
+  bool cylinder = true;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
+    else if (a == "--rves" && i + 1 < argc) rves = std::stoi(argv[++i]);
+    else if (a == "--no-cylinder") cylinder = false;
+    else throw InputError("fdem bench fe2: unknown option " + a + " (--threads N, --rves M, --no-cylinder)");
+  }
+  if (threads < 1 || rves < 4) throw InputError("fdem bench fe2: --threads >= 1 and --rves >= 4");
+  // --- the RVE: 400 disks, compacted to 100 kPa, mu = 0.5, bonded ---
+  fs::create_directories("out/bench_fe2");
+  const std::string cache = "out/bench_fe2/rve_400.h5";
+  fe2::RandomRveSpec spec;
+  spec.nx = spec.ny = 20;
+  spec.sigma0 = 1e5;
+  spec.friction = 0.5;
+  spec.bonds = true;
+  spec.seed = 3;
+  dem::Particles probe;
+  probe.add(1, Vec2(0, 0), spec.radius_min, dem::disk_mass(spec.density, spec.radius_min));
+  fe2::RveMaterialOptions opt = bench_options(probe);
+  opt.model.skin = 0.4 * 0.5 * (spec.radius_min + spec.radius_max);
+  if (!fs::exists(cache)) {
+    std::fprintf(stderr, "preparing a 400-disk RVE -> %s\n", cache.c_str());
+    auto s = fe2::prepare_random_rve(spec, opt.model);
+    dem::save_packing(s, cache);
+  }
+  auto rve = fe2::load_rve_file(cache, opt.model, cache);
+  const auto snap = fe2::initial_snapshot(rve, 1e-4, 200000);
+  std::printf("disks=%zu\n", snap.particles.size());
+
+  // --- RVE solves: a Q8 patch under a homogeneous strain increment ---
+  auto solves = [&](int nt, std::vector<fem::Vec4>& stress) {
+    omp_set_num_threads(nt);
+    auto mat = std::make_shared<fe2::RveMaterial>(snap, opt);
+    fem::RectangleSpec rs;
+    rs.type = fem::ElementType::Q8;
+    rs.nx = rves / 4;
+    rs.ny = 1;
+    fem::FeModel model(fem::rectangle_mesh(rs), fem::Integration::Reduced, {mat});
+    std::vector<fem::MaterialState> conv(model.n_points()), trial(model.n_points());
+    mat->attach(model, conv);
+    std::vector<double> du(model.n_dofs()), f(model.n_dofs());
+    for (int n = 0; n < model.n_nodes(); ++n) {  // eps_xx = 3e-5, eps_yy = -1e-4
+      du[2 * n] = 3e-5 * model.mesh().nodes[n].x();
+      du[2 * n + 1] = -1e-4 * model.mesh().nodes[n].y();
+    }
+    std::vector<Mat3> tangents(model.n_points());
+    fem::ElementBuffer buf;
+    const auto t0 = Clock::now();
+    const int failed = fem::internal_force(model, du, conv, trial, f, buf, tangents);
+    const double t = seconds(t0);
+    stress.clear();
+    for (const auto& s : trial) stress.push_back(s.stress);
+    std::int64_t steps = 0;
+    for (int q = 0; q < model.n_points(); ++q) steps += 0;  // (per-point steps are in trial info)
+    (void)steps;
+    if (failed) std::printf("failed_rves=%d\n", failed);
+    return model.n_points() / t;
+  };
+  std::vector<fem::Vec4> s1, sn;
+  const double r1 = solves(1, s1);
+  const double rn = solves(threads, sn);
+  bool same = s1.size() == sn.size();
+  for (std::size_t k = 0; same && k < s1.size(); ++k) same = s1[k] == sn[k];
+  std::printf("rves=%d\nthreads=%d\nrve_solves_per_s_1_thread=%.4g\nrve_solves_per_s=%.4g\nspeedup=%.3f\n", rves,
+              threads, r1, rn, rn / r1);
+
+  // --- one Newton iteration on the full hollow-cylinder mesh ---
+  if (cylinder) {
+    omp_set_num_threads(threads);
+    auto mat = std::make_shared<fe2::RveMaterial>(snap, opt);
+    fem::AnnulusSpec as;
+    as.type = fem::ElementType::Q8;
+    as.r_inner = 0.007; as.r_outer = 0.043; as.n_radial = 20; as.n_angular = 20; as.grading = 4;
+    fem::FeModel model(fem::quarter_annulus_mesh(as), fem::Integration::Reduced, {mat});
+    fem::Loads loads;
+    const auto& m = model.mesh();
+    loads.dirichlet.push_back({m.node_sets.at("bottom"), 1, false, fem::TimeFunction::constant(0)});
+    loads.dirichlet.push_back({m.node_sets.at("left"), 0, false, fem::TimeFunction::constant(0)});
+    fem::EdgeLoad pin, pout;
+    pin.edges = m.edge_sets.at("inner");
+    pin.scale = fem::TimeFunction::table({0, 1}, {1e5, 0.95e5});  // internal pressure lowered by 5%
+    pout.edges = m.edge_sets.at("outer");
+    pout.scale = fem::TimeFunction::constant(1e5);
+    loads.edge_loads = {pin, pout};
+    fem::NewtonOptions no;
+    no.dt = 1;
+    no.max_iterations = 1;  // exactly one iteration after the predictor: then the step is cut
+    no.dt_min = 0.99;
+    fem::NewtonSolver solver(model, loads, no);
+    mat->attach(model, solver.initial_states());
+    const auto t0 = Clock::now();
+    const auto before = mat->solves();
+    try {
+      solver.step();
+    } catch (const RunError&) {
+      // expected: one iteration is not convergence; the timing is what we want
+    }
+    const double t = seconds(t0);
+    const auto n = mat->solves() - before;
+    std::printf("cylinder_rves=%d\ncylinder_rve_solves=%lld\nnewton_iteration_s=%.4g\n", model.n_points(),
+                static_cast<long long>(n), t);
+  }
+  std::printf("identical_1_vs_N_threads=%s\n", same ? "yes" : "no");
+  return 0;
+}
+
+}  // namespace fdem::cases

@@ -1,0 +1,185 @@
+// The FE² runner (cases/fe2_case.cpp) on a reduced biaxial case: restart from a
+// checkpoint equals an uninterrupted run, 1 thread equals 2 threads (same bits), and bad
+// input or a failing run stop with a clear message.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cases/run_options.hpp"
+#include "core/error.hpp"
+#include "core/h5_file.hpp"
+#include "coupling/fe2/rve_preparation.hpp"
+#include "fe2_test_util.hpp"
+
+using namespace fdem;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kDir = std::string(FDEM_BINARY_DIR) + "/test_out/fe2_runs";
+
+// A small biaxial case: 2 Q8 elements (8 RVEs of 64 bonded disks), 4 load steps.
+core::Json small_case() {
+  return core::Json::parse(R"({
+    "title": "reduced FE2 biaxial",
+    "mesh": {"generator": "rectangle", "element": "Q8", "integration": "reduced",
+             "lx": 0.02, "ly": 0.01, "nx": 2, "ny": 1},
+    "analysis": {"t_end": 1.0},
+    "materials": [{"name": "rve", "model": "rve"}],
+    "boundary": [
+      {"type": "pressure", "set": "left", "value": 1.0e5},
+      {"type": "displacement", "set": "right", "component": "x", "value": 0},
+      {"type": "displacement", "set": "bottom", "component": "y", "value": 0},
+      {"type": "displacement", "set": "top", "component": "y", "function": "ramp", "value": -4e-6, "t_ramp": 1.0}
+    ],
+    "rve": {
+      "source": "generate",
+      "generate": {"nx": 8, "ny": 8, "seed": 5, "sigma0": 1.0e5, "bonds": true},
+      "contact": {"kn": 1.0e8, "kt": 5.0e7, "friction": 0.5,
+                  "bond_normal_strength": 75.0, "bond_shear_strength": 75.0},
+      "solve": {"tol_unbalanced": 1e-4}
+    },
+    "static": {"dt": 0.25, "tol_residual": 1e-4, "tol_displacement": 1e-4},
+    "output": {"every": 1, "checkpoint_every": 2, "rve_points": [{"element": 1, "point": 2}]}
+  })");
+}
+
+int run(const core::Json& j, const std::string& name, int threads, const std::string& restart = "") {
+  cases::RunOptions o;
+  o.out_dir = kDir + "/" + name;
+  fs::create_directories(o.out_dir);
+  o.case_path = o.out_dir + "/case.json";
+  o.case_text = j.dump(2);
+  std::ofstream(o.case_path) << o.case_text;
+  o.threads = threads;
+  o.restart = restart;
+  o.progress = false;
+  omp_set_num_threads(threads);
+  const int rc = cases::run_fe2_case(j, o);
+  omp_set_num_threads(1);
+  return rc;
+}
+
+// Last output's displacement and Gauss-point stress.
+std::vector<double> last_fields(const std::string& name) {
+  core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
+  auto ks = f.list("/fields");
+  int last = 0;
+  for (const auto& k : ks) last = std::max(last, std::stoi(k));
+  auto u = f.read_doubles("/fields/" + std::to_string(last) + "/displacement");
+  const auto s = f.read_doubles("/fields/" + std::to_string(last) + "/stress");
+  u.insert(u.end(), s.begin(), s.end());
+  return u;
+}
+}  // namespace
+
+TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
+  ASSERT_EQ(run(small_case(), "full", 1), 0);
+  ASSERT_TRUE(fs::exists(kDir + "/full/checkpoint_2.h5"));
+  ASSERT_TRUE(fs::exists(kDir + "/full/rve.h5"));
+  // The restarted run reuses the cached RVE preparation of its own folder.
+  fs::create_directories(kDir + "/restart");
+  for (const auto& e : fs::directory_iterator(kDir + "/full"))
+    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
+      fs::copy_file(e.path(), kDir + "/restart/" + e.path().filename().string(), fs::copy_options::overwrite_existing);
+  ASSERT_EQ(run(small_case(), "restart", 1, kDir + "/full/checkpoint_2.h5"), 0);
+  ASSERT_EQ(run(small_case(), "two_threads", 2), 0);
+  const auto a = last_fields("full"), b = last_fields("restart"), c = last_fields("two_threads");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  double umax = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], b[i]) << "restart differs at entry " << i;
+    EXPECT_EQ(a[i], c[i]) << "2 threads differ at entry " << i;
+    umax = std::max(umax, std::abs(a[i]));
+  }
+  EXPECT_GT(umax, 0.0);  // something happened
+}
+
+namespace {
+std::string error_of(const core::Json& j, const std::string& name) {
+  try {
+    run(j, name, 1);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Fe2Runs, MissingRveFileIsAnInputErrorNamingTheField) {
+  auto j = small_case();
+  j["rve"].erase("generate");
+  j["rve"]["source"] = "file";
+  j["rve"]["file"] = "no_such_packing.h5";
+  try {
+    run(j, "bad_missing", 1);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("$.rve.file"), std::string::npos) << m;
+    EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  }
+}
+
+TEST(Fe2Runs, NotAPackingAndNotPeriodicAreInputErrors) {
+  fs::create_directories(kDir);
+  {
+    std::ofstream(kDir + "/not_a_packing.h5") << "hello";
+    auto j = small_case();
+    j["rve"].erase("generate");
+    j["rve"]["source"] = "file";
+    j["rve"]["file"] = kDir + "/not_a_packing.h5";
+    const auto m = error_of(j, "bad_notpacking");
+    EXPECT_NE(m.find("$.rve.file"), std::string::npos) << m;
+    EXPECT_NE(m.find("not an RVE packing"), std::string::npos) << m;
+  }
+  {
+    dem::DemSystem s;  // an open (non-periodic) packing
+    s.particles.add(1, Vec2(0, 0), 1e-3, 1e-3);
+    s.particles.add(2, Vec2(3e-3, 0), 1e-3, 1e-3);
+    s.law = dem::ContactLaw(dem::ContactParams{1e6, 1e5});
+    s.dt = 1e-6;
+    s.skin = 1e-4;
+    s.prepare();
+    dem::save_packing(s, kDir + "/open_packing.h5");
+    auto j = small_case();
+    j["rve"].erase("generate");
+    j["rve"]["source"] = "file";
+    j["rve"]["file"] = kDir + "/open_packing.h5";
+    const auto m = error_of(j, "bad_open");
+    EXPECT_NE(m.find("not a periodic packing"), std::string::npos) << m;
+  }
+}
+
+TEST(Fe2Runs, NewtonFailureKeepsTheLastConvergedState) {
+  auto j = small_case();
+  j["boundary"][3]["value"] = -2e-4;  // 2% axial strain in one step ...
+  j["static"] = {{"dt", 1.0}, {"dt_min", 0.5}, {"max_iterations", 1}, {"tol_residual", 1e-9},
+                 {"tol_displacement", 1e-9}};  // ... with one iteration allowed and no cut
+  try {
+    run(j, "bad_newton", 1);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no convergence"), std::string::npos) << m;
+    EXPECT_NE(m.find("last converged state"), std::string::npos) << m;
+  }
+  EXPECT_TRUE(fs::exists(kDir + "/bad_newton/checkpoint_last.h5"));
+  core::H5File f(kDir + "/bad_newton/run.h5", core::H5File::Mode::Read);
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "failed");
+}
+
+TEST(Fe2Runs, RveWithoutEquilibriumIsReportedWithItsGaussPoint) {
+  auto j = small_case();
+  j["rve"]["solve"] = {{"tol_unbalanced", 1e-12}, {"max_relax_steps", 20}, {"check_interval", 10}};
+  j["static"] = {{"dt", 0.5}, {"dt_min", 0.3}};
+  try {
+    run(j, "bad_rve", 1);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("RVE at element 0, Gauss point 0 did not reach equilibrium"), std::string::npos) << m;
+  }
+}
