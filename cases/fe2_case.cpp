@@ -5,7 +5,7 @@
 // material at every Gauss point is the RVE, and writes
 //   run.h5 + run.xmf   macro fields (fem::FeOutput) and /series (time, iterations, mean
 //                      stress and strain over the model, RVE solve statistics)
-//   rve.h5             per output k: /internal/<k>/{coordination, broken_fraction,
+//   rve.h5             /initial/{tangent (3,3), stress (3)} of the prepared RVE; per output k: /internal/<k>/{coordination, broken_fraction,
 //                      unbalanced, inertia, steps} (one value per Gauss point) and, at the
 //                      chosen Gauss points p, /rve/<p>/<k>/{position (N,2), radius (N),
 //                      pairs (M,2), fn (M), ft (M), bonded (M), broken_pairs (B,2)}
@@ -96,7 +96,8 @@ void read_rve(Section& root, Fe2Spec& c) {
     s.bond_gap = g.real("bond_gap", 1e-3, Range::non_negative(), "", "pairs closer than this times the smaller radius are bonded");
     s.compaction_inertia = g.real("compaction_inertia", 1e-2, Range::half_open(1e-6, 1), "",
                                   "inertia number of the servo's largest strain rate");
-    s.stress_tolerance = g.real("stress_tolerance", 5e-3, Range::positive(), "", "relative error of the cell stresses to accept");
+    s.stress_tolerance = g.real("stress_tolerance", 1e-3, Range::positive(), "",
+                                "relative error of the cell stresses (sigma_xx, sigma_yy = -sigma0, sigma_xy = 0) to accept");
     if (!g.describing() && !(s.radius_max >= s.radius_min)) g.fail("radius_max", "must be >= radius_min");
     g.finish();
   }
@@ -149,6 +150,8 @@ void read_rve(Section& root, Fe2Spec& c) {
                            "contact-network elastic operator, or perturbation tangent (3 extra solves)") == "network"
                       ? fe2::TangentKind::Network : fe2::TangentKind::Perturbation;
   c.rve.perturbation = r.real("perturbation", 1e-5, Range::positive(), "", "strain of each perturbation solve");
+  c.rve.max_strain_increment = r.real("max_strain_increment", 0.02, Range::positive(), "",
+                                      "largest |dH_ij| an RVE solve accepts (a larger Newton iterate cuts the step)");
   c.rve.density = r.real("macro_density", 2000, Range::positive(), "kg/m^3", "macro density (reported only)");
   {
     Section d = r.child("dem_reference", false,
@@ -407,6 +410,20 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   std::set<std::pair<std::int64_t, std::int64_t>> initial_bonds;
   for (const auto& h : snap.history)
     if (h.state.bonded) initial_bonds.insert(std::minmax(h.id_i, h.id_j));
+  {
+    // The prepared RVE's stress and tangent (network or perturbation, as the case asks):
+    // the elastic moduli of the Lamé comparison of the hollow cylinder.
+    const Mat3& D = mat->initial_info().tangent;
+    std::vector<double> t(D.data(), D.data() + 9), s0{mat->initial_stress()(0, 0), mat->initial_stress()(1, 1),
+                                                        mat->initial_stress()(0, 1)};
+    Mat3 Dt = D.transpose();  // row-major
+    t.assign(Dt.data(), Dt.data() + 9);
+    rh5.write("/initial/tangent", t, {3, 3});
+    rh5.write("/initial/stress", s0, {3});
+    rh5.attribute("/initial", "disks", static_cast<std::int64_t>(snap.particles.size()));
+    rh5.attribute("/initial", "mean_diameter", fe2::mean_diameter(snap.particles));
+    rh5.attribute("/initial", "dt", rm.dt);
+  }
   int n_out = 0;
   auto write_outputs = [&]() {
     out.write_fields(solver.time(), solver.displacement(), {}, solver.states());
@@ -499,9 +516,12 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     const auto fails = mat->failures();
     for (std::size_t i = 0; i < fails.size() && i < 5; ++i) {
       const auto& [q, in] = fails[i];
-      m << "\n  RVE at element " << q / model->ngp() << ", Gauss point " << q % model->ngp()
-        << " did not reach equilibrium: unbalanced force ratio " << core::fmt(in.unbalanced) << " > "
-        << core::fmt(c.rve.solve.tol_unbalanced) << " after " << in.steps << " DEM steps";
+      m << "\n  RVE at element " << q / model->ngp() << ", Gauss point " << q % model->ngp();
+      if (in.failure == "no equilibrium")
+        m << " did not reach equilibrium: unbalanced force ratio " << core::fmt(in.unbalanced) << " > "
+          << core::fmt(c.rve.solve.tol_unbalanced) << " after " << in.steps << " DEM steps";
+      else
+        m << " failed: " << in.failure;
     }
     if (fails.size() > 5) m << "\n  ... and " << fails.size() - 5 << " more RVEs";
     write_outputs();

@@ -86,6 +86,8 @@ Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, R
                         std::int64_t broken_before) const {
   const auto rep = solve_increment(s, dH, options_.solve, sc);
   info.ok = rep.ok;
+  info.failure.clear();
+  if (!rep.ok) info.failure = "no equilibrium";
   info.unbalanced = rep.unbalanced;
   info.inertia = rep.inertia;
   info.steps = rep.deform_steps + rep.relax_steps;
@@ -118,9 +120,26 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   const int tid = omp_get_thread_num();
   dem::DemSystem& w = st.work[tid];
   RveScratch& sc = st.scratch[tid];
-  w = st.conv[k];  // copy-assignment reuses the workspace's buffers
   RvePointInfo& info = st.trial_info[k];
-  const Mat2 sig = solve(w, dH, info, sc, st.conv_snap[k].broken_bonds);
+  // A wild Newton iterate (far beyond any load step) is refused without a DEM run: the
+  // solver cuts the step.
+  if (dH.cwiseAbs().maxCoeff() > options_.max_strain_increment) {
+    info = st.conv_info[k];
+    info.ok = false;
+    info.failure = "strain increment " + std::to_string(dH.cwiseAbs().maxCoeff()) + " above max_strain_increment";
+    r.ok = false;
+    return r;
+  }
+  w = st.conv[k];  // copy-assignment reuses the workspace's buffers
+  Mat2 sig;
+  try {  // nothing may leave the parallel loop: a DEM blow-up is a failed update
+    sig = solve(w, dH, info, sc, st.conv_snap[k].broken_bonds);
+  } catch (const std::exception& e) {
+    info.ok = false;
+    info.failure = e.what();
+    r.ok = false;
+    return r;
+  }
   ++st.solves[k];
   take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
   trial.stress = voigt4(sig);
@@ -136,7 +155,15 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
       Mat2 E = Mat2::Zero();
       if (c == 0) E(0, 0) = 1; else if (c == 1) E(1, 1) = 1; else E(0, 1) = E(1, 0) = 0.5;
       w = st.conv[k];
-      const Mat2 sp = solve(w, dH + options_.perturbation * E, pinfo, sc, 0);
+      Mat2 sp;
+      try {
+        sp = solve(w, dH + options_.perturbation * E, pinfo, sc, 0);
+      } catch (const std::exception& e) {
+        info.ok = false;
+        info.failure = std::string("perturbation solve: ") + e.what();
+        r.ok = false;
+        return r;
+      }
       ++st.solves[k];
       info.tangent.col(c) = (voigt4(sp) - voigt4(sig)).head<3>() / options_.perturbation;
     }

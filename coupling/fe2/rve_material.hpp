@@ -32,6 +32,7 @@ struct RveMaterialOptions {
   TangentKind tangent = TangentKind::Network;
   double perturbation = 1e-5;  // strain of each perturbation solve
   double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
+  double max_strain_increment = 0.02;  // larger |dH_ij| in one solve: refused (wild iterate)
 };
 
 // Per-Gauss-point internal variables (output, failure report).
@@ -43,6 +44,7 @@ struct RvePointInfo {
   double inertia = 0;           // inertia number of the deformation phase
   std::int64_t steps = 0;       // DEM steps of the solve (deformation + relaxation)
   bool ok = true;
+  std::string failure;          // why the last update failed (empty if ok)
 };
 
 class RveMaterial final : public fem::Material {

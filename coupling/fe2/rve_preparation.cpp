@@ -1,5 +1,6 @@
 #include "coupling/fe2/rve_preparation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -33,16 +34,34 @@ void check_dt(dem::DemSystem& s, const RveModel& model) {
 
 // Runs with the servo until the cell stresses are within tol of the targets and the disks
 // are in equilibrium; returns the steps taken.
-std::int64_t servo_until(dem::DemSystem& s, const RandomRveSpec& spec, RveScratch& sc, const char* phase) {
+std::int64_t servo_until(dem::DemSystem& s, const RandomRveSpec& spec, RveScratch& sc, const char* phase,
+                         bool shear) {
   std::int64_t steps = 0;
-  const int check = 200;
+  const int check = 20;
+  auto& c = s.cell.control;
+  c.imposed_L.setZero();
   while (true) {
+    // The cell servo holds the normal stresses. With `shear`, the shear stress is brought
+    // to zero too, by a symmetric shear rate L_xy = L_yx = -g sigma_xy / sigma0 updated
+    // every `check` steps (a fifth of the normal gain: the update is delayed), so that the
+    // RVE starts from an isotropic state; a residual shear stress would load the FE model.
+    if (shear) {
+      const Mat2 sig_now = s.stress();
+      const double rate = std::clamp(-0.2 * c.servo_gain * 0.5 * (sig_now(0, 1) + sig_now(1, 0)) / spec.sigma0,
+                                     -c.max_strain_rate, c.max_strain_rate);
+      c.imposed_L(0, 1) = c.imposed_L(1, 0) = rate;
+    }
     s.run(check);
     steps += check;
+    if (steps % 200) continue;
     const Mat2 sig = s.stress();
-    const double e = std::max(std::abs(sig(0, 0) + spec.sigma0), std::abs(sig(1, 1) + spec.sigma0)) / spec.sigma0;
+    const double e = std::max({std::abs(sig(0, 0) + spec.sigma0), std::abs(sig(1, 1) + spec.sigma0),
+                               shear ? std::abs(0.5 * (sig(0, 1) + sig(1, 0))) : 0.0}) / spec.sigma0;
     const double ub = unbalanced_ratio(s, sc);
-    if (e < spec.stress_tolerance && ub < spec.tol_unbalanced) return steps;
+    if (e < spec.stress_tolerance && ub < spec.tol_unbalanced) {
+      c.imposed_L.setZero();
+      return steps;
+    }
     if (steps > spec.max_steps)
       throw RunError(std::string("RVE preparation (") + phase + "): no equilibrium at sigma0 after " +
                      std::to_string(steps) + " steps (stress error " + core::fmt(e) +
@@ -77,16 +96,17 @@ dem::DemSystem prepare_random_rve(const RandomRveSpec& spec, const RveModel& mod
   c.imposed_L.setZero();
   RveScratch sc;
   s.prepare();
-  const auto n1 = servo_until(s, spec, sc, "frictionless compaction");
+  const auto n1 = servo_until(s, spec, sc, "frictionless compaction", false);
   if (log) log("compaction to sigma0 with mu = 0: " + std::to_string(n1) + " steps");
   s.law.p.mu = spec.friction;
   std::int64_t nb = 0;
   if (spec.bonds) nb = s.bond_contacts(spec.bond_gap);
-  const auto n2 = servo_until(s, spec, sc, "relaxation with friction and bonds");
+  const auto n2 = servo_until(s, spec, sc, "relaxation with friction and bonds, zero shear stress", true);
   if (log)
     log("friction " + core::fmt(spec.friction) + ", " + std::to_string(nb) + " bonds, relaxed at sigma0: " +
         std::to_string(n2) + " steps");
   c.stress_controlled = {false, false};
+  c.imposed_L.setZero();
   s.cell.L.setZero();
   return s;
 }

@@ -24,7 +24,7 @@ struct RandomRveSpec {
   bool bonds = true;              // bond every contact after compaction
   double bond_gap = 1e-3;         // relative gap below which a pair is bonded
   double compaction_inertia = 1e-2;  // inertia number of the servo's largest strain rate
-  double stress_tolerance = 5e-3;    // relative servo error to accept
+  double stress_tolerance = 1e-3;    // relative error of sigma_xx, sigma_yy, sigma_xy to accept
   double tol_unbalanced = 1e-4;
   std::int64_t max_steps = 5000000;
 };

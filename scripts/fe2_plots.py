@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""FE² plots (cases/fe2_biaxial, cases/fe2_hollow_cylinder), run with /usr/bin/python3.
+
+  fe2_plots.py biaxial   OUT_DIR [--out DIR]   stress ratio and volumetric strain versus
+                                                axial strain, FE² against the pure-DEM test
+  fe2_plots.py chains    OUT_DIR [--out DIR] [--point Q] [--output K]
+                                                force chains of an RVE (rve.h5): line width
+                                                proportional to the normal force, broken
+                                                bonds in red
+  fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...]
+                                                map of the second invariant of strain
+  fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
+                                                radial displacement of the inner wall
+                                                along the circumference
+OUT_DIR is the run's output folder (run.h5, rve.h5). Compression is plotted positive
+where said (soil convention); the files store tension positive.
+"""
+import argparse
+import os
+
+import h5py
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from matplotlib.collections import LineCollection, PolyCollection
+
+from fe_plot_common import save
+
+
+def biaxial(a):
+    with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
+        s = {k: f["/series/" + k][...] for k in f["/series"].keys()}
+    n = len(s["mean_syy"])
+    ea = -s["mean_eyy"]  # axial strain, compression positive
+    ev = -(s["mean_exx"] + s["mean_eyy"])  # volumetric, contraction positive
+    q = s["mean_syy"] / s["mean_sxx"]
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    ax.plot(ea * 100, q, "b-", lw=2, label=r"FE$^2$: $\sigma_1/\sigma_3$")
+    if "dem_syy" in s:
+        ax.plot(-s["dem_eyy"] * 100, s["dem_syy"] / s["dem_sxx"], "k--", label=r"pure DEM: $\sigma_1/\sigma_3$")
+    ax.set_xlabel("axial strain [%] (compression positive)")
+    ax.set_ylabel(r"stress ratio $\sigma_1/\sigma_3$")
+    ax2 = ax.twinx()
+    ax2.plot(ea * 100, ev * 100, "r-", lw=2, label=r"FE$^2$: $\varepsilon_v$")
+    if "dem_syy" in s:
+        ax2.plot(-s["dem_eyy"] * 100, -(s["dem_exx"] + s["dem_eyy"]) * 100, "m--", label=r"pure DEM: $\varepsilon_v$")
+    ax2.set_ylabel("volumetric strain [%] (contraction positive)")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
+    ax.set_title("biaxial test: FE$^2$ (1 Q8, 4 RVEs) and the RVE alone")
+    fig.tight_layout()
+    print("wrote", save(fig, a.out, "fe2_biaxial.png"))
+    if "dem_syy" in s:
+        # Agreement up to the FE² peak: interpolate the DEM curve at the FE² strains.
+        de = -s["dem_eyy"]
+        dq = np.interp(ea, de, s["dem_syy"] / s["dem_sxx"])
+        k = int(np.argmax(q))
+        err = np.max(np.abs(q[1:k + 1] - dq[1:k + 1]) / dq[1:k + 1]) if k > 0 else float("nan")
+        print(f"FE2 peak ratio {q[k]:.4f} at axial strain {ea[k]*100:.3f}%; DEM peak {np.max(s['dem_syy']/s['dem_sxx']):.4f}"
+              f"; max relative difference up to the FE2 peak {err*100:.2f}%")
+
+
+def chains(a):
+    with h5py.File(os.path.join(a.dir, "rve.h5"), "r") as f:
+        pts = sorted(f["/rve"].keys(), key=int)
+        q = a.point if a.point is not None else pts[0]
+        g = f[f"/rve/{q}"]
+        ks = sorted(g.keys(), key=int)
+        k = a.output[0] if a.output else ks[-1]
+        d = g[str(k)]
+        x = d["position"][...]
+        r = d["radius"][...]
+        pairs = d["pairs"][...].reshape(-1, 2)
+        fn = d["fn"][...]
+        broken = d["broken_pairs"][...].reshape(-1, 2)
+        h = d["cell"][...].reshape(2, 2)
+        t = d.attrs["time"]
+        e, p = g.attrs["element"], g.attrs["point"]
+    hinv = np.linalg.inv(h)
+
+    def segs(pp):
+        s = []
+        for i, j in pp:
+            dx = x[j] - x[i]
+            sd = hinv @ dx
+            sd -= np.round(sd)
+            s.append([x[i], x[i] + h @ sd])
+        return np.array(s).reshape(-1, 2, 2)
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for xi, ri in zip(x, r):
+        ax.add_patch(plt.Circle(xi, ri, fc="0.92", ec="0.7", lw=0.3))
+    comp = fn > 0
+    if comp.any():
+        w = 4.0 * fn[comp] / fn[comp].max()
+        ax.add_collection(LineCollection(segs(pairs[comp]), linewidths=w, colors="k"))
+    if len(broken):
+        ax.add_collection(LineCollection(segs(broken), linewidths=1.2, colors="r", linestyles="--"))
+    corners = np.array([[0, 0], h[:, 0], h[:, 0] + h[:, 1], h[:, 1], [0, 0]])
+    ax.plot(corners[:, 0], corners[:, 1], "b-", lw=0.8)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_title(f"RVE of element {e}, Gauss point {p}, t = {t:.3g}: normal forces (black),\n"
+                 f"broken bonds (red, {len(broken)})", fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    fig.tight_layout()
+    print("wrote", save(fig, a.out, f"fe2_chains_gp{q}_out{k}.png"))
+
+
+def _mesh(f):
+    x = f["/mesh/nodes"][...]
+    c = f["/mesh/connectivity"][...]
+    order = [0, 4, 1, 5, 2, 6, 3, 7] if c.shape[1] == 8 else list(range(c.shape[1]))
+    return x, c[:, order]
+
+
+def invariant(a):
+    with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
+        x, c = _mesh(f)
+        ks = sorted(f["/fields"].keys(), key=int)
+        outs = a.output or [ks[len(ks) // 2], ks[-1]]
+        fields = [(f[f"/fields/{k}"].attrs["time"], f[f"/fields/{k}/cell/strain_invariant"][...]) for k in map(str, outs)]
+    fig, axs = plt.subplots(1, len(fields), figsize=(4.5 * len(fields), 4.2), squeeze=False)
+    vmax = max(v.max() for _, v in fields)
+    for ax, (t, v) in zip(axs[0], fields):
+        pc = PolyCollection(x[c] * 1e3, array=v, cmap="viridis", edgecolors="none")
+        pc.set_clim(0, vmax)
+        ax.add_collection(pc)
+        ax.autoscale_view()
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t:.3g}")
+        ax.set_xlabel("x [mm]")
+        fig.colorbar(pc, ax=ax, shrink=0.8, label=r"$\sqrt{J_2(\varepsilon)}$")
+    fig.tight_layout()
+    print("wrote", save(fig, a.out, "fe2_strain_invariant.png"))
+
+
+def inner(a):
+    with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
+        x = f["/mesh/nodes"][...]
+        nodes = f["/mesh/node_sets/inner"][...]
+        ks = sorted(f["/fields"].keys(), key=int)
+        outs = a.output or ks[1:][:: max(1, len(ks) // 5)]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        th = np.degrees(np.arctan2(x[nodes, 1], x[nodes, 0]))
+        o = np.argsort(th)
+        for k in map(str, outs):
+            u = f[f"/fields/{k}/displacement"][...]
+            rn = np.hypot(x[nodes, 0], x[nodes, 1])
+            ur = (u[nodes, 0] * x[nodes, 0] + u[nodes, 1] * x[nodes, 1]) / rn
+            ax.plot(th[o], ur[o] * 1e6, "o-", ms=3, label=f"t = {f[f'/fields/{k}'].attrs['time']:.3g}")
+    ax.set_xlabel(r"angle $\theta$ [deg]")
+    ax.set_ylabel(r"inner-wall radial displacement $u_r$ [$\mu$m]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    print("wrote", save(fig, a.out, "fe2_inner_wall.png"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=["biaxial", "chains", "invariant", "inner"])
+    ap.add_argument("dir")
+    ap.add_argument("--out", default=".")
+    ap.add_argument("--point", default=None)
+    ap.add_argument("--output", nargs="*", default=None)
+    a = ap.parse_args()
+    {"biaxial": biaxial, "chains": chains, "invariant": invariant, "inner": inner}[a.what](a)
+
+
+if __name__ == "__main__":
+    main()

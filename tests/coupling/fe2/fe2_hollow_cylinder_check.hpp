@@ -1,0 +1,70 @@
+#pragma once
+// The hollow-cylinder case (cases/fe2_hollow_cylinder/case.json) run for its first two,
+// elastic steps of stage 1, and its inner-wall radial displacement compared with the Lamé
+// solution for the isotropic moduli of the RVE (perturbation tangent of the prepared
+// RVE, stored in rve.h5 /initial/tangent). Shared by the reduced (default) and the full
+// (long) test.
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cases/run_options.hpp"
+#include "core/h5_file.hpp"
+#include "core/params.hpp"
+
+namespace fe2test {
+
+struct LameCheck { double ur_fe = 0, ur_lame = 0, E = 0, nu = 0, anisotropy = 0; };
+
+inline LameCheck hollow_cylinder_elastic_start(fdem::core::Json j, const std::string& out, int threads) {
+  using namespace fdem;
+  namespace fs = std::filesystem;
+  fs::create_directories(out);
+  cases::RunOptions o;
+  o.out_dir = out;
+  o.case_path = out + "/case.json";
+  o.case_text = j.dump(2);
+  std::ofstream(o.case_path) << o.case_text;
+  o.progress = false;
+  omp_set_num_threads(threads);
+  cases::run_fe2_case(j, o);
+  omp_set_num_threads(1);
+  LameCheck r;
+  core::H5File rf(out + "/rve.h5", core::H5File::Mode::Read);
+  const auto D = rf.read_doubles("/initial/tangent");  // row-major 3x3
+  // Isotropic part of the Voigt matrix: lambda from D12, mu from D33 and (D11 - D12)/2.
+  const double M = 0.5 * (D[0] + D[4]), lam = 0.5 * (D[1] + D[3]);
+  const double mu = 0.5 * (0.5 * (M - lam) + D[8]);
+  r.anisotropy = std::abs(D[0] - D[4]) / M + std::abs(0.5 * (M - lam) - D[8]) / mu;
+  r.nu = lam / (2 * (lam + mu));
+  r.E = mu * (3 * lam + 2 * mu) / (lam + mu);
+  core::H5File f(out + "/run.h5", core::H5File::Mode::Read);
+  const auto x = f.read_doubles("/mesh/nodes");
+  const auto inner = f.read_ints("/mesh/node_sets/inner");
+  // The second step against the first: the increment is free of the small imbalance
+  // between the prepared RVE's stress and the boundary pressures at t = 0.
+  const auto u1 = f.read_doubles("/fields/1/displacement");
+  auto u = f.read_doubles("/fields/2/displacement");
+  for (std::size_t d = 0; d < u.size(); ++d) u[d] -= u1[d];
+  const double t1 = f.read_double_attribute("/fields/2", "time") - f.read_double_attribute("/fields/1", "time");
+  for (auto n : inner) {
+    const double xn = x[2 * n], yn = x[2 * n + 1], rn = std::hypot(xn, yn);
+    r.ur_fe += (u[2 * n] * xn + u[2 * n + 1] * yn) / rn / static_cast<double>(inner.size());
+  }
+  // Lamé (plane strain) for the pressure changes of the second step: inner dp_i, outer 0.
+  const double a = j["mesh"]["r_inner"], b = j["mesh"]["r_outer"];
+  const double p0 = j["boundary"][2]["table_v"][0], p1 = j["boundary"][2]["table_v"][1];
+  const double t_1 = j["boundary"][2]["table_t"][1];
+  const double dp = (p1 - p0) * t1 / t_1;  // change of the (compressive) inner pressure
+  const double A = dp * a * a / (b * b - a * a), B = dp * a * a * b * b / (b * b - a * a);
+  r.ur_lame = (1 + r.nu) / r.E * ((1 - 2 * r.nu) * A * a + B / a);
+  std::printf("hollow cylinder elastic start: u_r(inner) FE2 %.4e m, Lame %.4e m (E = %.4g Pa, nu = %.3f, "
+              "RVE anisotropy %.1f%%): difference %.2f%%\n", r.ur_fe, r.ur_lame, r.E, r.nu, 100 * r.anisotropy,
+              100 * (r.ur_fe - r.ur_lame) / std::abs(r.ur_lame));
+  return r;
+}
+
+}  // namespace fe2test
