@@ -105,9 +105,6 @@ int bench_fe2(int argc, char** argv) {
     const double t = seconds(t0);
     stress.clear();
     for (const auto& s : trial) stress.push_back(s.stress);
-    std::int64_t steps = 0;
-    for (int q = 0; q < model.n_points(); ++q) steps += 0;  // (per-point steps are in trial info)
-    (void)steps;
     if (failed) std::printf("failed_rves=%d\n", failed);
     return model.n_points() / t;
   };

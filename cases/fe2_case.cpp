@@ -377,8 +377,9 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     if (p0 > 0) m << ", kappa = kn/p0 = " << core::fmt(rm.contact.kn / p0);
     log(m.str());
     const Mat3& D = mat->initial_info().tangent;
-    log("RVE network moduli (Voigt): D11 " + core::fmt(D(0, 0)) + " D12 " + core::fmt(D(0, 1)) + " D22 " +
-        core::fmt(D(1, 1)) + " D33 " + core::fmt(D(2, 2)) + " Pa");
+    log(std::string("RVE initial tangent (") + (c.rve.tangent == fe2::TangentKind::Network ? "network" : "perturbation") +
+        ", Voigt): D11 " + core::fmt(D(0, 0)) + " D12 " + core::fmt(D(0, 1)) + " D22 " + core::fmt(D(1, 1)) +
+        " D33 " + core::fmt(D(2, 2)) + " Pa");
   }
 
   // --- the FE model ---
@@ -485,6 +486,9 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   auto checkpoint = [&](const std::string& name) {
     fe2::write_checkpoint((fs::path(opts.out_dir) / name).string(), solver, *mat, step);
   };
+  // The pure-DEM reference first: it is a property of the RVE, and a failing FE² run
+  // still has it to compare with.
+  if (c.ref.enabled && opts.restart.empty()) run_dem_reference(c, *mat, out, label);
   record(NewtonStepReport{});
   write_outputs();
   core::Progress progress(label, 0, opts.progress);
@@ -533,7 +537,6 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     throw RunError(m.str());
   }
   progress.finish(step, solver.time());
-  if (c.ref.enabled) run_dem_reference(c, *mat, out, label);
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   out.series("wall_time", wall);
   out.status("completed");
