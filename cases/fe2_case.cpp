@@ -267,9 +267,13 @@ void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& 
   ctl.stress_controlled = {true, false};
   ctl.target_stress = Vec2(c.ref.lateral_stress, 0);
   ctl.stress_scale = p;
+  // PI servo (as cases/dem_biaxial): full axial rate at a 2.5% lateral stress error, and
+  // an integral time of 1% of the test, which removes the offset a proportional servo
+  // keeps while the sample dilates.
   ctl.max_strain_rate = 10 * rate;
-  ctl.servo_gain = 20 * rate;  // full axial rate at a 5% lateral stress error
-  ctl.integral_time = 0;
+  ctl.servo_gain = 40 * rate;
+  ctl.integral_time = 0.01 * c.ref.axial_strain / rate;
+  ctl.integral.setZero();
   const Mat2 h0 = s.cell.h;
   const auto total = static_cast<std::int64_t>(std::ceil(c.ref.axial_strain / (rate * s.dt)));
   const std::int64_t chunk = std::max<std::int64_t>(1, total / c.ref.samples);

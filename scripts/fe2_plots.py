@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """FE² plots (cases/fe2_biaxial, cases/fe2_hollow_cylinder), run with /usr/bin/python3.
 
-  fe2_plots.py biaxial   OUT_DIR [--out DIR]   stress ratio and volumetric strain versus
+  fe2_plots.py biaxial   OUT_DIR [--out DIR] [--ref DIR]   stress ratio and volumetric strain versus
                                                 axial strain, FE² against the pure-DEM test
   fe2_plots.py chains    OUT_DIR [--out DIR] [--point Q] [--output K]
                                                 force chains of an RVE (rve.h5): line width
@@ -32,6 +32,9 @@ from fe_plot_common import save
 def biaxial(a):
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         s = {k: f["/series/" + k][...] for k in f["/series"].keys()}
+    if a.ref:  # the pure-DEM curve of another run of the case (e.g. a slower inertia number)
+        with h5py.File(os.path.join(a.ref, "run.h5"), "r") as f:
+            s.update({k: f["/series/" + k][...] for k in f["/series"].keys() if k.startswith("dem_")})
     n = len(s["mean_syy"])
     ea = -s["mean_eyy"]  # axial strain, compression positive
     ev = -(s["mean_exx"] + s["mean_eyy"])  # volumetric, contraction positive
@@ -166,6 +169,7 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--out", default=".")
     ap.add_argument("--point", default=None)
+    ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
     a = ap.parse_args()
     {"biaxial": biaxial, "chains": chains, "invariant": invariant, "inner": inner}[a.what](a)
