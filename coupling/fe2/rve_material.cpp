@@ -30,10 +30,9 @@ RveMaterial::RveMaterial(RveSnapshot initial, RveMaterialOptions options)
   initial_info_.unbalanced = unbalanced_ratio(s, sc);
   initial_bonds_ = s.bonded_count();
   if (options_.tangent == TangentKind::Perturbation) {
-    // First perturbation tangent from the initial state.
-    RvePointInfo info;
-    dem::DemSystem w = build_rve(initial_, options_.model);
-    RveMaterialOptions o = options_;
+    // First perturbation tangent from the initial state (the base is the stress after one
+    // DEM step from the snapshot, the state's stress of every Gauss point at t = 0).
+    dem::DemSystem w;
     for (int c = 0; c < 3; ++c) {
       Mat2 E = Mat2::Zero();
       if (c == 0) E(0, 0) = 1; else if (c == 1) E(1, 1) = 1; else E(0, 1) = E(1, 0) = 0.5;
