@@ -179,17 +179,15 @@ Fe2Spec read_case(Section& root, std::span<const MaterialModel> extra) {
   c.boundary = read_boundary_section(root);
   read_rve(root, c);
   {
-    Section s = root.child("static", false, "quasi-static Newton-Raphson settings");
-    auto& o = c.newton;
-    o.dt = s.real("dt", 0.1, Range::positive(), "s", "first load step (pseudo-time)");
-    o.dt_min = s.real("dt_min", 1e-4, Range::positive(), "s", "smallest load step before the run fails");
-    o.dt_max = s.real("dt_max", 0.0, Range::non_negative(), "s", "largest load step (0: = dt)");
-    o.max_iterations = static_cast<int>(s.integer("max_iterations", 15, Range::closed(1, 1000), "Newton iterations before a step is cut"));
-    o.tol_residual = s.real("tol_residual", 1e-3, Range::positive(), "",
-                            "relative residual tolerance (an RVE stress carries its relaxation error)");
-    o.tol_displacement = s.real("tol_displacement", 1e-3, Range::positive(), "", "relative correction tolerance");
-    c.log_iterations = s.boolean("log_iterations", false, "print every Newton iteration");
-    s.finish();
+    NewtonOptions d;
+    d.dt = 0.1;
+    d.dt_min = 1e-4;
+    d.dt_max = 0.0;
+    d.max_iterations = 15;
+    d.tol_residual = 1e-3;
+    d.tol_displacement = 1e-3;
+    c.newton = read_static_section(root, d, c.log_iterations,
+                                   " (an RVE stress carries its relaxation error)");
   }
   {
     Section s = root.child("output", false, "what to write");

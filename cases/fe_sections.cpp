@@ -160,6 +160,40 @@ std::vector<BoundarySpec> read_boundary_section(Section& root) {
   return out;
 }
 
+std::vector<ProbeSpec> read_probes(Section& s) {
+  std::vector<ProbeSpec> out;
+  for (auto& p : s.children("probes", false, "node sets whose mean displacement and summed internal force (reaction) go to /series")) {
+    ProbeSpec ps;
+    ps.name = p.text("name", std::nullopt, "series prefix: <name>_ux, _uy, _fx, _fy");
+    ps.set = p.text("set", std::nullopt, "node set");
+    ps.where = p.file() + ": " + p.key_path("set");
+    p.finish();
+    out.push_back(ps);
+  }
+  return out;
+}
+
+std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const Mesh& mesh) {
+  std::vector<Probe> out;
+  for (const auto& p : specs) out.push_back({p.name, node_set(mesh, p.set, p.where)});
+  return out;
+}
+
+NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& log_iterations,
+                                  const std::string& residual_help) {
+  Section s = root.child("static", false, "quasi-static Newton-Raphson settings");
+  NewtonOptions o = d;
+  o.dt = s.real("dt", d.dt, Range::positive(), "s", "first load step (pseudo-time)");
+  o.dt_min = s.real("dt_min", d.dt_min, Range::positive(), "s", "smallest load step before the run fails");
+  o.dt_max = s.real("dt_max", d.dt_max, Range::non_negative(), "s", "largest load step (0: = dt)");
+  o.max_iterations = static_cast<int>(s.integer("max_iterations", d.max_iterations, Range::closed(1, 1000), "Newton iterations before a step is cut"));
+  o.tol_residual = s.real("tol_residual", d.tol_residual, Range::positive(), "", "relative residual tolerance" + residual_help);
+  o.tol_displacement = s.real("tol_displacement", d.tol_displacement, Range::positive(), "", "relative correction tolerance");
+  log_iterations = s.boolean("log_iterations", false, "print every Newton iteration");
+  s.finish();
+  return o;
+}
+
 // ---- building ----
 Mesh build_mesh(const MeshSpec& ms, const std::string& case_path) {
   Mesh m;

@@ -15,6 +15,7 @@
 #include "fem/mesh_generators.hpp"
 #include "fem/model.hpp"
 #include "fem/mohr_coulomb.hpp"
+#include "fem/newton_solver.hpp"
 #include "fem/time_function.hpp"
 
 namespace fdem::cases {
@@ -54,11 +55,21 @@ struct BoundarySpec {
   FunctionSpec f;
 };
 
+// Node sets whose mean displacement and summed internal force (reaction) go to /series.
+struct ProbeSpec { std::string name, set, where; };
+struct Probe { std::string name; std::vector<int> nodes; };
+
 FunctionSpec read_function(core::Section& s, const std::string& unit, std::optional<double> fallback);
 MeshSpec read_mesh_section(core::Section& root);
 std::vector<MaterialSpec> read_materials_section(core::Section& root,
                                                  std::span<const MaterialModel> extra = {});
 std::vector<BoundarySpec> read_boundary_section(core::Section& root);
+// The "probes" list of an "output" section.
+std::vector<ProbeSpec> read_probes(core::Section& output);
+// The "static" section (Newton-Raphson settings) with a case kind's own defaults;
+// `residual_help` is appended to the help of tol_residual.
+fem::NewtonOptions read_static_section(core::Section& root, const fem::NewtonOptions& defaults,
+                                       bool& log_iterations, const std::string& residual_help = "");
 
 fem::Mesh build_mesh(const MeshSpec& ms, const std::string& case_path);
 // plane: "strain" or "stress".
@@ -66,6 +77,26 @@ std::unique_ptr<fem::FeModel> build_fe_model(const MeshSpec& ms,
                                              const std::vector<MaterialSpec>& materials,
                                              const std::string& plane,
                                              const std::string& case_path);
+std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const fem::Mesh& mesh);
+// Appends <name>_ux, _uy (mean displacement), _fx, _fy (summed internal force) and, if v is
+// given, _vx, _vy of every probe to out.series(name, value).
+template <class Output>
+void write_probes(Output& out, const std::vector<Probe>& probes, std::span<const double> u,
+                  std::span<const double> f, std::span<const double> v = {}) {
+  for (const auto& p : probes) {
+    double ux = 0, uy = 0, fx = 0, fy = 0, vx = 0, vy = 0;
+    for (int n : p.nodes) { ux += u[2 * n]; uy += u[2 * n + 1]; fx += f[2 * n]; fy += f[2 * n + 1]; }
+    out.series(p.name + "_ux", ux / p.nodes.size());
+    out.series(p.name + "_uy", uy / p.nodes.size());
+    out.series(p.name + "_fx", fx);
+    out.series(p.name + "_fy", fy);
+    if (v.empty()) continue;
+    for (int n : p.nodes) { vx += v[2 * n]; vy += v[2 * n + 1]; }
+    out.series(p.name + "_vx", vx / p.nodes.size());
+    out.series(p.name + "_vy", vy / p.nodes.size());
+  }
+}
+
 fem::Loads build_loads(const std::vector<BoundarySpec>& boundary, Vec2 gravity,
                        const fem::Mesh& mesh);
 

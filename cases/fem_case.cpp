@@ -28,7 +28,6 @@ using core::Range;
 using core::Section;
 using namespace fdem::fem;
 
-struct ProbeSpec { std::string name, set, where; };
 struct CaseSpec {
   std::string title;
   MeshSpec mesh;
@@ -61,16 +60,14 @@ CaseSpec read_case(Section& root) {
   c.materials = read_materials_section(root);
   c.boundary = read_boundary_section(root);
   {
-    Section s = root.child("static", false, "quasi-static Newton-Raphson settings");
-    auto& o = c.newton;
-    o.dt = s.real("dt", 0.1, Range::positive(), "s", "first load step (pseudo-time)");
-    o.dt_min = s.real("dt_min", 1e-5, Range::positive(), "s", "smallest load step before the run fails");
-    o.dt_max = s.real("dt_max", 0.0, Range::non_negative(), "s", "largest load step (0: = dt)");
-    o.max_iterations = static_cast<int>(s.integer("max_iterations", 25, Range::closed(1, 1000), "Newton iterations before a step is cut"));
-    o.tol_residual = s.real("tol_residual", 1e-8, Range::positive(), "", "relative residual tolerance");
-    o.tol_displacement = s.real("tol_displacement", 1e-8, Range::positive(), "", "relative correction tolerance");
-    c.log_iterations = s.boolean("log_iterations", false, "print every Newton iteration");
-    s.finish();
+    NewtonOptions d;
+    d.dt = 0.1;
+    d.dt_min = 1e-5;
+    d.dt_max = 0.0;
+    d.max_iterations = 25;
+    d.tol_residual = 1e-8;
+    d.tol_displacement = 1e-8;
+    c.newton = read_static_section(root, d, c.log_iterations);
   }
   {
     Section s = root.child("explicit", false, "explicit central-difference settings");
@@ -85,36 +82,11 @@ CaseSpec read_case(Section& root) {
     Section s = root.child("output", false, "what to write");
     c.every = static_cast<int>(s.integer("every", 1, Range::closed(1, 1e9), "write fields every this many steps (and the last)"));
     c.series_every = static_cast<int>(s.integer("series_every", 1, Range::closed(1, 1e9), "explicit: append to /series every this many steps"));
-    for (auto& p : s.children("probes", false, "node sets whose mean displacement and summed internal force (reaction) go to /series")) {
-      ProbeSpec ps;
-      ps.name = p.text("name", std::nullopt, "series prefix: <name>_ux, _uy, _fx, _fy");
-      ps.set = p.text("set", std::nullopt, "node set");
-      ps.where = p.file() + ": " + p.key_path("set");
-      p.finish();
-      c.probes.push_back(ps);
-    }
+    c.probes = read_probes(s);
     s.finish();
   }
   root.finish();
   return c;
-}
-
-struct Probe { std::string name; std::vector<int> nodes; };
-
-void write_probes(FeOutput& out, const std::vector<Probe>& probes, std::span<const double> u,
-                  std::span<const double> f, std::span<const double> v = {}) {
-  for (const auto& p : probes) {
-    double ux = 0, uy = 0, fx = 0, fy = 0, vx = 0, vy = 0;
-    for (int n : p.nodes) { ux += u[2 * n]; uy += u[2 * n + 1]; fx += f[2 * n]; fy += f[2 * n + 1]; }
-    out.series(p.name + "_ux", ux / p.nodes.size());
-    out.series(p.name + "_uy", uy / p.nodes.size());
-    out.series(p.name + "_fx", fx);
-    out.series(p.name + "_fy", fy);
-    if (v.empty()) continue;
-    for (int n : p.nodes) { vx += v[2 * n]; vy += v[2 * n + 1]; }
-    out.series(p.name + "_vx", vx / p.nodes.size());
-    out.series(p.name + "_vy", vy / p.nodes.size());
-  }
 }
 
 int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
@@ -216,8 +188,7 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
   const CaseSpec c = read_case(sec);
   auto model = build_fe_model(c.mesh, c.materials, c.plane, opts.case_path);
   const Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
-  std::vector<Probe> probes;
-  for (const auto& p : c.probes) probes.push_back({p.name, node_set(model->mesh(), p.set, p.where)});
+  const std::vector<Probe> probes = make_probes(c.probes, model->mesh());
   const std::string label = fs::path(opts.case_path).parent_path().filename().string();
   // The explicit solver refuses a too-large step before any output exists.
   std::unique_ptr<ExplicitSolver> expl;

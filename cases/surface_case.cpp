@@ -31,7 +31,6 @@ namespace fs = std::filesystem;
 using core::Range;
 using core::Section;
 
-struct ProbeSpec { std::string name, set, where; };
 
 struct SurfaceCase {
   std::string title;
@@ -120,15 +119,7 @@ SurfaceCase read_case(Section& root, const std::string& case_dir) {
                                "FE steps between rows of /series (each row also checks for blow-up)");
     c.blowup_fraction = s.real("blowup_fraction", 0.25, Range{0.0, 1.0, true, false}, "",
                                "the run fails when |energy balance error| exceeds this fraction of the energy in play");
-    for (auto& p : s.children("probes", false,
-                              "node sets whose mean displacement and summed internal force (reaction) go to /series")) {
-      ProbeSpec ps;
-      ps.name = p.text("name", std::nullopt, "series prefix: <name>_ux, _uy, _fx, _fy");
-      ps.set = p.text("set", std::nullopt, "node set");
-      ps.where = p.file() + ": " + p.key_path("set");
-      p.finish();
-      c.probes.push_back(ps);
-    }
+    c.probes = read_probes(s);
     s.finish();
   }
   root.finish();
@@ -142,8 +133,6 @@ SurfaceCase read_case(Section& root, const std::string& case_dir) {
   }
   return c;
 }
-
-struct Probe { std::string name; std::vector<int> nodes; };
 
 // One row of /series: time, every energy term of the coupled ledger, bonds, probes.
 void write_series(coupling::SurfaceOutput& out, const coupling::SurfaceCoupling& cp,
@@ -182,16 +171,7 @@ void write_series(coupling::SurfaceOutput& out, const coupling::SurfaceCoupling&
       {"interface_fy", cp.force_on_disks().y()},
   };
   for (const auto& [name, v] : row) out.series(name, v);
-  const auto u = fe.displacement();
-  const auto f = fe.internal_force();
-  for (const auto& p : probes) {
-    double ux = 0, uy = 0, fx = 0, fy = 0;
-    for (int n : p.nodes) { ux += u[2 * n]; uy += u[2 * n + 1]; fx += f[2 * n]; fy += f[2 * n + 1]; }
-    out.series(p.name + "_ux", ux / p.nodes.size());
-    out.series(p.name + "_uy", uy / p.nodes.size());
-    out.series(p.name + "_fx", fx);
-    out.series(p.name + "_fy", fy);
-  }
+  write_probes(out, probes, fe.displacement(), fe.internal_force());
 }
 
 // Energy in play: the largest of the stored, dissipated and supplied energy so far.
@@ -235,8 +215,7 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
   // FE region. Its own step is replaced by the coupled one (SurfaceCouplingOptions::dt).
   auto model = build_fe_model(c.mesh, c.materials, c.plane, path);
   const fem::Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
-  std::vector<Probe> probes;
-  for (const auto& p : c.probes) probes.push_back({p.name, fem::node_set(model->mesh(), p.set, p.where)});
+  const std::vector<Probe> probes = make_probes(c.probes, model->mesh());
   fem::ExplicitOptions eo;
   eo.check_dt = false;  // checked below against the coupled limit, naming $.explicit.dt
   eo.rayleigh_alpha = c.rayleigh_alpha;

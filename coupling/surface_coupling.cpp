@@ -423,15 +423,18 @@ static void resolve_group(SurfaceCoupling::Candidate* c, int nc, const Interface
 
 void SurfaceCoupling::before_dem_forces(bool initial) {
   const double t0 = omp_get_wtime();
-  // The edge nodes stay at u_{n+1} during the DEM substeps of the FE step (see the header).
-  place_nodes();
-  double moved2 = 0;
-  for (std::size_t k = 0; k < x_nodes_.size(); ++k)
-    moved2 = std::max(moved2, (x_nodes_[k] - x_broad_[k]).squaredNorm());
-  const double lim = 0.4 * dem_.skin;
-  if (initial || group_.empty() || dem_.rebuilds() != dem_rebuilds_seen_ ||
-      moved2 > lim * lim)
-    broad_phase();
+  // The edge nodes stay at u_{n+1} during the DEM substeps of the FE step (see the header):
+  // they are placed, and the broad-phase margin checked against them, once per FE step.
+  bool broad = initial || group_.empty() || dem_.rebuilds() != dem_rebuilds_seen_;
+  if (initial || sub_ == 0) {
+    place_nodes();
+    double moved2 = 0;
+    for (std::size_t k = 0; k < x_nodes_.size(); ++k)
+      moved2 = std::max(moved2, (x_nodes_[k] - x_broad_[k]).squaredNorm());
+    const double lim = 0.4 * dem_.skin;
+    broad = broad || moved2 > lim * lim;
+  }
+  if (broad) broad_phase();
   timers_.detect += omp_get_wtime() - t0;
   sub_weight_ = initial ? 1.0 : 1.0 / opt_.substeps;
   narrow_phase(initial ? 0.0 : dem_.dt);
