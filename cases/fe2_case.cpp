@@ -49,6 +49,8 @@ struct DemReference {
   bool enabled = false;
   double axial_strain = 0.1, inertia = 1e-3, lateral_stress = -1e5;
   int samples = 200;
+  double increment = 1e-3;     // axial strain per increment of the incremental reference
+  double stress_tol = 3e-3;    // |sigma_xx - target| / |target| that ends its relaxation
 };
 struct Fe2Spec {
   std::string title;
@@ -150,17 +152,25 @@ void read_rve(Section& root, Fe2Spec& c) {
                            "contact-network elastic operator, or perturbation tangent (3 extra solves)") == "network"
                       ? fe2::TangentKind::Network : fe2::TangentKind::Perturbation;
   c.rve.perturbation = r.real("perturbation", 1e-5, Range::positive(), "", "strain of each perturbation solve");
+  c.rve.tangent_every_iteration =
+      r.choice("tangent_update", {"step", "iteration"}, "step",
+               "perturbation tangent once per load step (modified Newton) or at every iteration (full Newton)") ==
+      "iteration";
   c.rve.max_strain_increment = r.real("max_strain_increment", 0.02, Range::positive(), "",
                                       "largest |dH_ij| an RVE solve accepts (a larger Newton iterate cuts the step)");
   c.rve.density = r.real("macro_density", 2000, Range::positive(), "kg/m^3", "macro density (reported only)");
   {
     Section d = r.child("dem_reference", false,
                         "pure-DEM test of the same RVE under mixed control (L_yy imposed, sigma_xx servo): /series/dem_*");
-    c.ref.enabled = d.boolean("enabled", false, "run it after the FE2 run");
+    c.ref.enabled = d.boolean("enabled", false, "run both references before the FE2 run");
     c.ref.axial_strain = d.real("axial_strain", 0.1, Range::positive(), "", "final axial compression strain");
     c.ref.lateral_stress = d.real("lateral_stress", -1e5, Range::any(), "Pa", "servo target sigma_xx (tension positive)");
     c.ref.inertia = d.real("inertia", 1e-3, Range::positive(), "", "inertia number of the axial strain rate");
     c.ref.samples = static_cast<int>(d.integer("samples", 200, Range::closed(2, 1e6), "points of the curve"));
+    c.ref.increment = d.real("increment", 1e-3, Range{0.0, 0.05, true, false}, "",
+                             "axial strain per increment of the incremental reference (/series/dem_inc_*)");
+    c.ref.stress_tol = d.real("stress_tol", 3e-3, Range{0.0, 0.1, true, false}, "",
+                              "relative sigma_xx error that, with the RVE's unbalanced force tolerance, ends an increment");
     d.finish();
   }
   r.finish();
@@ -288,6 +298,36 @@ void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& 
     out.series("dem_syy", sig(1, 1));
     out.series("dem_sxy", 0.5 * (sig(0, 1) + sig(1, 0)));
   }
+  // The same RVE under the FE² solve's own protocol: axial increments at the RVE solve's
+  // inertia number, each followed by a relaxation to the same unbalanced force ratio with
+  // sigma_xx servo-held. Relaxing at a held strain lowers the deviator of a sheared
+  // frictional packing, so this is the curve the FE² run must reproduce; the continuous
+  // test above shows what the relaxation changes.
+  dem::DemSystem si = fe2::build_rve(mat.initial(), mat.options().model);
+  const Mat2 hi0 = si.cell.h;
+  fe2::RveScratch sc;
+  const auto n_inc = static_cast<int>(std::ceil(c.ref.axial_strain / c.ref.increment - 1e-9));
+  std::int64_t steps = 0;
+  for (int k = 0; k <= n_inc; ++k) {
+    if (k > 0) {
+      const auto rep = fe2::solve_mixed_increment(si, -c.ref.increment, c.ref.lateral_stress, c.ref.stress_tol,
+                                                  mat.options().solve, sc);
+      steps += rep.deform_steps + rep.relax_steps;
+      if (!rep.ok) {
+        std::fprintf(stderr, "[%s] incremental reference: no equilibrium at axial strain %.4g (unbalanced %.3g); stopped there\n",
+                     label.c_str(), 1 - si.cell.h(1, 1) / hi0(1, 1), rep.unbalanced);
+        break;
+      }
+    }
+    const Mat2 sig = si.stress();
+    out.series("dem_inc_exx", si.cell.h(0, 0) / hi0(0, 0) - 1);
+    out.series("dem_inc_eyy", si.cell.h(1, 1) / hi0(1, 1) - 1);
+    out.series("dem_inc_sxx", sig(0, 0));
+    out.series("dem_inc_syy", sig(1, 1));
+    out.series("dem_inc_sxy", 0.5 * (sig(0, 1) + sig(1, 0)));
+  }
+  std::fprintf(stderr, "[%s] incremental pure-DEM reference: %d increments of %.3g, %lld DEM steps\n", label.c_str(), n_inc,
+               c.ref.increment, static_cast<long long>(steps));
 }
 
 }  // namespace

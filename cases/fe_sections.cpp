@@ -189,6 +189,10 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
   o.max_iterations = static_cast<int>(s.integer("max_iterations", d.max_iterations, Range::closed(1, 1000), "Newton iterations before a step is cut"));
   o.tol_residual = s.real("tol_residual", d.tol_residual, Range::positive(), "", "relative residual tolerance" + residual_help);
   o.tol_displacement = s.real("tol_displacement", d.tol_displacement, Range::positive(), "", "relative correction tolerance");
+  o.extrapolate_predictor =
+      s.choice("predictor", {"tangent", "extrapolate"}, d.extrapolate_predictor ? "extrapolate" : "tangent",
+               "first iterate of a step: tangent solve with the prescribed increments, or the last accepted "
+               "increment scaled by the step ratio") == "extrapolate";
   log_iterations = s.boolean("log_iterations", false, "print every Newton iteration");
   s.finish();
   return o;

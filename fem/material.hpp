@@ -56,6 +56,11 @@ class Material {
   // An update that costs far more than an element's arithmetic (the FE² RVE material): the
   // force loop then updates Gauss points one by one in parallel with a dynamic schedule.
   virtual bool expensive_update() const { return false; }
+  // A tangent that costs far more than the stress (the FE² perturbation tangent: three more
+  // RVE solves per Gauss point). The Newton solver then updates without the tangent, checks
+  // convergence, and only when it has to iterate calls update() again with the same dH and
+  // want_tangent; such a material must answer that second call without redoing the stress.
+  virtual bool tangent_on_demand() const { return false; }
   virtual double density() const = 0;
   // Largest elastic wave modulus rho c^2 (P-wave), for the stable step.
   virtual double wave_modulus() const = 0;

@@ -37,11 +37,14 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
   if (opt_.dt_max <= 0) opt_.dt_max = opt_.dt;
   const int nd = model.n_dofs();
   u_.assign(nd, 0.0);
-  u_trial_ = fint_ = fint_conv_ = fext_ = u_;
+  u_trial_ = fint_ = fint_conv_ = fext_ = du_prev_ = u_;
   conv_.assign(model.n_points(), MaterialState{});
   trial_ = conv_;
   tangents_.assign(model.n_points(), Mat3::Zero());
-  for (const auto& m : model.materials()) lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
+  for (const auto& m : model.materials()) {
+    lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
+    tangent_on_demand_ = tangent_on_demand_ || m->tangent_on_demand();
+  }
 }
 
 NewtonSolver::~NewtonSolver() = default;
@@ -72,7 +75,11 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
     if (!ok && log) log("t=" + std::to_string(t_new) + ": tangent factorization failed (" + what + "); cutting the step");
     return ok;
   };
-  {
+  if (opt_.extrapolate_predictor && dt_prev_ > 0) {
+    const double f = dt / dt_prev_;
+    u_trial_ = u_;
+    for (int d = 0; d < nd; ++d) u_trial_[d] += fidx[d] >= 0 ? f * du_prev_[d] : w[d];
+  } else {
     const auto t0 = Clock::now();
     if (fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_)) return false;
     elastic_force(m, w, g, buf_, tangents_);
@@ -80,17 +87,19 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
       if (fidx[d] >= 0) R[fidx[d]] = fext_[d] - fint_[d] - g[d];
     t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!solve("predictor")) return false;
-  }
-  u_trial_ = u_;
-  for (int d = 0; d < nd; ++d) {
-    u_trial_[d] += w[d];
-    if (fidx[d] >= 0) u_trial_[d] += x[fidx[d]];
+    u_trial_ = u_;
+    for (int d = 0; d < nd; ++d) {
+      u_trial_[d] += w[d];
+      if (fidx[d] >= 0) u_trial_[d] += x[fidx[d]];
+    }
   }
   double corr_rel = 1;
   for (int it = 1; it <= opt_.max_iterations; ++it) {
     const auto t0 = Clock::now();
     for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
-    const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
+    // With a tangent on demand the residual is checked first: a converged iterate needs none.
+    const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_,
+                                           tangent_on_demand_ ? std::span<Mat3>{} : std::span<Mat3>(tangents_));
     if (failed) {
       if (log) log("t=" + std::to_string(t_new) + ": " + std::to_string(failed) + " material points failed; cutting the step");
       return false;
@@ -121,6 +130,13 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
       return true;
     }
     if (it == opt_.max_iterations) break;
+    if (tangent_on_demand_) {
+      const int failed_tangent = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
+      if (failed_tangent) {
+        if (log) log("t=" + std::to_string(t_new) + ": " + std::to_string(failed_tangent) + " material points failed in the tangent; cutting the step");
+        return false;
+      }
+    }
     t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!solve("iteration")) return false;
     double xn = 0, dn = 0;
@@ -144,6 +160,8 @@ NewtonStepReport NewtonSolver::step() {
           const std::size_t k = static_cast<std::size_t>(e) * m.ngp() + g;
           m.material(e).commit(trial_[k], conv_[k]);
         }
+      for (int d = 0; d < m.n_dofs(); ++d) du_prev_[d] = u_trial_[d] - u_[d];
+      dt_prev_ = dt;
       u_ = u_trial_;
       fint_conv_ = fint_;
       t_ += dt;
@@ -166,7 +184,8 @@ NewtonStepReport NewtonSolver::step() {
 }
 
 void NewtonSolver::restore(double t, double next_dt, std::span<const double> u,
-                           std::span<const double> f_int, std::span<const MaterialState> states) {
+                           std::span<const double> f_int, std::span<const MaterialState> states,
+                           std::span<const double> du_prev, double dt_prev) {
   if (u.size() != u_.size() || f_int.size() != fint_conv_.size() || states.size() != conv_.size())
     throw InputError("Newton restart: the saved state does not match the model (" +
                      std::to_string(u.size() / 2) + " nodes, " + std::to_string(states.size()) +
@@ -177,6 +196,11 @@ void NewtonSolver::restore(double t, double next_dt, std::span<const double> u,
   fint_conv_.assign(f_int.begin(), f_int.end());
   conv_.assign(states.begin(), states.end());
   trial_ = conv_;
+  if (!du_prev.empty() && du_prev.size() != u_.size())
+    throw InputError("Newton restart: the saved previous increment does not match the model");
+  if (du_prev.empty()) std::fill(du_prev_.begin(), du_prev_.end(), 0.0);
+  else du_prev_.assign(du_prev.begin(), du_prev.end());
+  dt_prev_ = du_prev.empty() ? 0.0 : dt_prev;
 }
 
 void NewtonSolver::run(const std::function<void(const NewtonStepReport&)>& on_step) {

@@ -27,6 +27,12 @@ struct NewtonOptions {
   double tol_displacement = 1e-8;
   int easy_iterations = 4;  // a step converged in <= this many iterations lets dt grow
   double growth = 1.5;
+  // Predictor of a step: "tangent" (K(u_n) du = R with the prescribed increments, the
+  // default) or, when a previous step exists, "extrapolate": the free dofs continue the
+  // last accepted increment scaled by dt / dt_prev (a secant predictor; for a material
+  // whose every update is costly, such as the FE² RVEs, it often meets the tolerance at
+  // the first evaluation).
+  bool extrapolate_predictor = false;
 };
 
 struct NewtonStepReport {
@@ -60,9 +66,13 @@ class NewtonSolver {
   // Restart (FE² checkpoints): the converged state at pseudo-time t (displacement,
   // internal force, material states) and the size of the next step, as saved from
   // time(), displacement(), internal_force(), states() and next_dt().
+  // `du_prev`, `dt_prev`: the last accepted increment (extrapolate_predictor; empty: none).
   void restore(double t, double next_dt, std::span<const double> u, std::span<const double> f_int,
-               std::span<const MaterialState> states);
+               std::span<const MaterialState> states, std::span<const double> du_prev = {},
+               double dt_prev = 0);
   double next_dt() const { return dt_; }
+  std::span<const double> previous_increment() const { return du_prev_; }
+  double previous_dt() const { return dt_prev_; }
   const FeModel& model() const { return *model_; }
   const AssembledLoads& loads() const { return loads_; }
   // Optional log of every iteration ("t=... it=... |R|=... |du|=...").
@@ -82,12 +92,15 @@ class NewtonSolver {
   NewtonOptions opt_;
   double t_ = 0, dt_;
   std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_;
+  std::vector<double> du_prev_;  // last accepted increment (all dofs)
+  double dt_prev_ = 0;           // its step (0: no step accepted yet)
   std::vector<MaterialState> conv_, trial_;
   std::vector<Mat3> tangents_;
   ElementBuffer buf_;
   TangentAssembler tangent_;
   std::unique_ptr<LinearSolver> lin_;
   double t_asm_ = 0, t_solve_ = 0;
+  bool tangent_on_demand_ = false;  // some material's tangent is asked for only when iterating
 };
 
 }  // namespace fdem::fem

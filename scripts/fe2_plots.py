@@ -2,7 +2,8 @@
 """FE² plots (cases/fe2_biaxial, cases/fe2_hollow_cylinder), run with /usr/bin/python3.
 
   fe2_plots.py biaxial   OUT_DIR [--out DIR] [--ref DIR]   stress ratio and volumetric strain versus
-                                                axial strain, FE² against the pure-DEM test
+                                                axial strain, FE² against the pure-DEM tests
+                                                (incremental with relaxation, and continuous)
   fe2_plots.py chains    OUT_DIR [--out DIR] [--point Q] [--output K]
                                                 force chains of an RVE (rve.h5): line width
                                                 proportional to the normal force, broken
@@ -32,38 +33,51 @@ from fe_plot_common import save
 def biaxial(a):
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         s = {k: f["/series/" + k][...] for k in f["/series"].keys()}
-    if a.ref:  # the pure-DEM curve of another run of the case (e.g. a slower inertia number)
+    if a.ref:  # the pure-DEM curves of another run of the case (e.g. a slower inertia number)
         with h5py.File(os.path.join(a.ref, "run.h5"), "r") as f:
             s.update({k: f["/series/" + k][...] for k in f["/series"].keys() if k.startswith("dem_")})
-    n = len(s["mean_syy"])
     ea = -s["mean_eyy"]  # axial strain, compression positive
     ev = -(s["mean_exx"] + s["mean_eyy"])  # volumetric, contraction positive
     q = s["mean_syy"] / s["mean_sxx"]
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    ax.plot(ea * 100, q, "b-", lw=2, label=r"FE$^2$: $\sigma_1/\sigma_3$")
-    if "dem_syy" in s:
-        ax.plot(-s["dem_eyy"] * 100, s["dem_syy"] / s["dem_sxx"], "k--", label=r"pure DEM: $\sigma_1/\sigma_3$")
-    ax.set_xlabel("axial strain [%] (compression positive)")
+    # The references: "inc" the FE² solve's own protocol (increments, each relaxed to
+    # equilibrium), "cont" sheared continuously at the inertia number of the case.
+    refs = [(p, lab, st) for p, lab, st in
+            (("dem_inc_", "pure DEM, same increments + relaxation", "k--"),
+             ("dem_", "pure DEM, continuous at I = 1e-3", "k:"))
+            if p + "syy" in s]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.5, 7.0), sharex=True)
+    ax.plot(ea * 100, q, "b-", lw=2, label=r"FE$^2$ (1 Q8, 4 RVEs)")
+    for p, lab, st in refs:
+        ax.plot(-s[p + "eyy"] * 100, s[p + "syy"] / s[p + "sxx"], st, label=lab)
     ax.set_ylabel(r"stress ratio $\sigma_1/\sigma_3$")
-    ax2 = ax.twinx()
-    ax2.plot(ea * 100, ev * 100, "r-", lw=2, label=r"FE$^2$: $\varepsilon_v$")
-    if "dem_syy" in s:
-        ax2.plot(-s["dem_eyy"] * 100, -(s["dem_exx"] + s["dem_eyy"]) * 100, "m--", label=r"pure DEM: $\varepsilon_v$")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("biaxial test: FE$^2$ and the RVE alone")
+    ax2.plot(ea * 100, ev * 100, "r-", lw=2, label=r"FE$^2$")
+    for p, lab, st in refs:
+        ax2.plot(-s[p + "eyy"] * 100, -(s[p + "exx"] + s[p + "eyy"]) * 100, st, label=lab)
+    ax2.set_xlabel("axial strain [%] (compression positive)")
     ax2.set_ylabel("volumetric strain [%] (contraction positive)")
-    h1, l1 = ax.get_legend_handles_labels()
-    h2, l2 = ax2.get_legend_handles_labels()
-    ax.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
-    ax.set_title("biaxial test: FE$^2$ (1 Q8, 4 RVEs) and the RVE alone")
+    ax2.legend(loc="lower left", fontsize=8)
     fig.tight_layout()
     print("wrote", save(fig, a.out, "fe2_biaxial.png"))
-    if "dem_syy" in s:
-        # Agreement up to the FE² peak: interpolate the DEM curve at the FE² strains.
-        de = -s["dem_eyy"]
-        dq = np.interp(ea, de, s["dem_syy"] / s["dem_sxx"])
-        k = int(np.argmax(q))
-        err = np.max(np.abs(q[1:k + 1] - dq[1:k + 1]) / dq[1:k + 1]) if k > 0 else float("nan")
-        print(f"FE2 peak ratio {q[k]:.4f} at axial strain {ea[k]*100:.3f}%; DEM peak {np.max(s['dem_syy']/s['dem_sxx']):.4f}"
-              f"; max relative difference up to the FE2 peak {err*100:.2f}%")
+    k = int(np.argmax(q))
+    print(f"FE2 peak ratio {q[k]:.4f} at axial strain {ea[k]*100:.3f}%, reached axial strain {ea[-1]*100:.2f}%")
+    for p, lab, _ in refs:
+        de = -s[p + "eyy"]
+        dq = s[p + "syy"] / s[p + "sxx"]
+        dv = -(s[p + "exx"] + s[p + "eyy"])
+        rq = np.interp(ea, de, dq)
+        err = np.max(np.abs(q[1:k + 1] - rq[1:k + 1]) / rq[1:k + 1]) if k > 0 else float("nan")
+        kd = int(np.argmax(dq))
+        print(f"{lab}: peak {dq[kd]:.4f} at {de[kd]*100:.3f}% (FE2/DEM peak {q[k]/dq[kd]-1:+.2%}); "
+              f"max relative difference up to the FE2 peak {err:.2%}")
+        marks = [m for m in (0.001, 0.002, 0.003, 0.005, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1) if m <= ea[-1] + 1e-9]
+        print("  axial strain  " + " ".join(f"{m*100:7.1f}%" for m in marks))
+        print("  FE2 ratio     " + " ".join(f"{np.interp(m, ea, q):8.3f}" for m in marks))
+        print("  DEM ratio     " + " ".join(f"{np.interp(m, de, dq):8.3f}" for m in marks))
+        print("  difference    " + " ".join(f"{np.interp(m, ea, q)/np.interp(m, de, dq)-1:+8.1%}" for m in marks))
+        print("  FE2 eps_v %   " + " ".join(f"{np.interp(m, ea, ev)*100:8.3f}" for m in marks))
+        print("  DEM eps_v %   " + " ".join(f"{np.interp(m, de, dv)*100:8.3f}" for m in marks))
 
 
 def chains(a):

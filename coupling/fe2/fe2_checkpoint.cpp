@@ -27,6 +27,9 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
     f.write("/checkpoint/u", u, {u.size()});
     const auto fi = solver.internal_force();
     f.write("/checkpoint/f_int", fi, {fi.size()});
+    const auto du = solver.previous_increment();  // the extrapolating predictor's input
+    f.write("/checkpoint/du_prev", du, {du.size()});
+    f.attribute("/checkpoint", "dt_prev", solver.previous_dt());
     std::vector<double> sig, eps, pl, eqp;
     std::vector<std::int64_t> slot, regime;
     for (const auto& s : states) {
@@ -130,7 +133,14 @@ long long read_checkpoint(const std::string& path, fem::NewtonSolver& solver, Rv
     states[k].slot = slot[k];
     states[k].regime = static_cast<int>(regime[k]);
   }
-  solver.restore(t, next_dt, u, fi, states);
+  // Checkpoints written before the extrapolating predictor existed have no du_prev.
+  std::vector<double> du_prev;
+  double dt_prev = 0;
+  if (f.exists("/checkpoint/du_prev")) {
+    du_prev = f.read_doubles("/checkpoint/du_prev");
+    dt_prev = f.read_double_attribute("/checkpoint", "dt_prev");
+  }
+  solver.restore(t, next_dt, u, fi, states, du_prev, dt_prev);
   const auto poff = f.read_ints("/checkpoint/rve/particle_offset");
   const auto pid = f.read_ints("/checkpoint/rve/particle_id");
   const auto pdata = f.read_doubles("/checkpoint/rve/particle_data");

@@ -54,6 +54,11 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.conv_info.assign(np, RvePointInfo{});
   st.trial_info.assign(np, RvePointInfo{});
   st.solves.assign(np, 0);
+  st.trial_dH.assign(np, Mat2::Zero());
+  st.trial_stress.assign(np, Mat2::Zero());
+  st.trial_tangent.assign(np, Mat3::Zero());
+  st.trial_valid.assign(np, 0);
+  st.step_tangent.assign(np, 0);
   const fem::Vec4 s0 = voigt4(initial_stress_);
   for (int e = 0; e < model.n_elements(); ++e) {
     if (&model.material(e) != this) continue;
@@ -79,6 +84,8 @@ void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePoin
   st.conv_snap[k] = snap;
   st.trial[k] = snap;
   st.conv_info[k] = st.trial_info[k] = info;
+  st.trial_valid[k] = 0;
+  st.step_tangent[k] = 0;
 }
 
 Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
@@ -129,25 +136,41 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     r.ok = false;
     return r;
   }
-  w = st.conv[k];  // copy-assignment reuses the workspace's buffers
+  // The Newton solver's second call of an iteration (same increment, now with the tangent):
+  // the stress and the trial snapshot of the first call stand.
+  const bool reuse = want_tangent && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
   Mat2 sig;
-  try {  // nothing may leave the parallel loop: a DEM blow-up is a failed update
-    sig = solve(w, dH, info, sc, st.conv_snap[k].broken_bonds);
-  } catch (const std::exception& e) {
-    info.ok = false;
-    info.failure = e.what();
-    r.ok = false;
-    return r;
+  if (reuse) {
+    sig = st.trial_stress[k];
+  } else {
+    st.trial_valid[k] = 0;
+    w = st.conv[k];  // copy-assignment reuses the workspace's buffers
+    try {  // nothing may leave the parallel loop: a DEM blow-up is a failed update
+      sig = solve(w, dH, info, sc, st.conv_snap[k].broken_bonds);
+    } catch (const std::exception& e) {
+      info.ok = false;
+      info.failure = e.what();
+      r.ok = false;
+      return r;
+    }
+    ++st.solves[k];
+    take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
+    st.trial_dH[k] = dH;
+    st.trial_stress[k] = sig;
+    st.trial_valid[k] = 1;
   }
-  ++st.solves[k];
-  take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
   trial.stress = voigt4(sig);
   const Vec3 de = fem::strain_increment(dH);
   trial.strain.head<3>() += de;
   trial.regime = 1;
   r.stress = trial.stress.head<3>();
   r.ok = info.ok;
-  if (want_tangent && options_.tangent == TangentKind::Perturbation && info.ok) {
+  const bool keep = !options_.tangent_every_iteration && st.step_tangent[k];
+  // solve() left the network operator in info: a perturbation material keeps its latest
+  // perturbation tangent instead (this step's, or the converged state's).
+  if (options_.tangent == TangentKind::Perturbation)
+    info.tangent = st.step_tangent[k] ? st.trial_tangent[k] : st.conv_info[k].tangent;
+  if (want_tangent && options_.tangent == TangentKind::Perturbation && info.ok && !keep) {
     // Three more solves from the converged state, dH + h E_c (eps_xx, eps_yy, gamma_xy).
     RvePointInfo pinfo;
     for (int c = 0; c < 3; ++c) {
@@ -166,6 +189,8 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
       ++st.solves[k];
       info.tangent.col(c) = (voigt4(sp) - voigt4(sig)).head<3>() / options_.perturbation;
     }
+    st.trial_tangent[k] = info.tangent;
+    st.step_tangent[k] = 1;
   }
   r.tangent = info.tangent;
   return r;
@@ -179,6 +204,8 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
   st.conv_snap[k] = st.trial[k];
   st.conv[k] = build_rve(st.conv_snap[k], options_.model);
   st.conv_info[k] = st.trial_info[k];
+  st.trial_valid[k] = 0;
+  st.step_tangent[k] = 0;
   converged.regime = 0;
 }
 

@@ -31,6 +31,10 @@ struct RveMaterialOptions {
   RveSolveOptions solve;
   TangentKind tangent = TangentKind::Network;
   double perturbation = 1e-5;  // strain of each perturbation solve
+  // Perturbation tangent once per load step (at the first iteration that needs one, kept
+  // through the step's cuts until the commit: a modified Newton at a quarter of the cost
+  // per iteration) or at every iteration (full Newton).
+  bool tangent_every_iteration = false;
   double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
   double max_strain_increment = 0.02;  // larger |dH_ij| in one solve: refused (wild iterate)
 };
@@ -59,6 +63,7 @@ class RveMaterial final : public fem::Material {
   Mat3 elastic_tangent() const override { return initial_info_.tangent; }
   bool symmetric_tangent() const override { return options_.tangent == TangentKind::Network; }
   bool expensive_update() const override { return true; }
+  bool tangent_on_demand() const override { return options_.tangent == TangentKind::Perturbation; }
   double density() const override { return options_.density; }
   double wave_modulus() const override { return initial_info_.tangent(0, 0); }
 
@@ -95,6 +100,12 @@ class RveMaterial final : public fem::Material {
     std::vector<dem::DemSystem> conv;
     std::vector<RveSnapshot> conv_snap, trial;
     std::vector<RvePointInfo> conv_info, trial_info;
+    // The last solve of each slot (its increment and stress), so that the Newton solver's
+    // second call for the perturbation tangent (tangent_on_demand) does not redo it.
+    std::vector<Mat2> trial_dH, trial_stress;
+    std::vector<Mat3> trial_tangent;  // the step's perturbation tangent
+    std::vector<char> trial_valid;
+    std::vector<char> step_tangent;  // a perturbation tangent of this load step exists
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
     std::vector<std::int64_t> solves;  // per slot (summed in slot order)

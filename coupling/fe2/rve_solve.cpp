@@ -35,6 +35,69 @@ double unbalanced_ratio(const dem::DemSystem& s, RveScratch& sc) {
   return (fu / static_cast<double>(n)) / std::max(fmean, floor);
 }
 
+namespace {
+struct InertiaScale {
+  double dmean = 0, rho = 0;
+};
+InertiaScale inertia_scale(const dem::Particles& p) {
+  InertiaScale k;
+  for (double r : p.r) k.dmean += 2 * r;
+  k.dmean /= static_cast<double>(p.size());
+  k.rho = p.m[0] / (kPi * p.r[0] * p.r[0]);
+  return k;
+}
+}  // namespace
+
+RveSolveReport solve_mixed_increment(dem::DemSystem& s, double d_eyy, double target_sxx, double stress_tol,
+                                     const RveSolveOptions& o, RveScratch& sc) {
+  RveSolveReport rep;
+  auto& ctl = s.cell.control;
+  const double dt = s.dt;
+  const InertiaScale k = inertia_scale(s.particles);
+  const double p = std::abs(target_sxx);
+  // Strain rate of the inertia number o.max_inertia (I = rate d sqrt(rho / p)).
+  const double rate = o.max_inertia / (k.dmean * std::sqrt(k.rho / p));
+  const auto n = std::max<std::int64_t>(o.min_deform_steps, static_cast<std::int64_t>(std::ceil(std::abs(d_eyy) / (rate * dt))));
+  const double r = std::abs(d_eyy) / (static_cast<double>(n) * dt);
+  ctl.stress_controlled = {true, false};
+  ctl.target_stress = Vec2(target_sxx, 0);
+  ctl.stress_scale = p;
+  // Gains of cases' PI servo: full axial rate at a 2.5 % stress error, integral time of
+  // one deformation phase.
+  ctl.imposed_L.setZero();
+  // h_yy grows by (1 + L_yy dt) per step: n steps make exactly (1 + d_eyy).
+  ctl.imposed_L(1, 1) = (std::pow(1 + d_eyy, 1.0 / static_cast<double>(n)) - 1) / dt;
+  ctl.max_strain_rate = 10 * r;
+  ctl.servo_gain = 40 * r;
+  ctl.integral_time = static_cast<double>(n) * dt;
+  const double h0 = s.cell.h(1, 1);
+  s.run(n);
+  rep.deform_steps = n;
+  rep.inertia = r * k.dmean * std::sqrt(k.rho / p);
+  // Removes the last round-off of the product from h_yy.
+  Mat2 h = s.cell.h;
+  h.row(1) *= (1 + d_eyy) * h0 / s.cell.h(1, 1);
+  s.cell.set_h(h);
+  ctl.imposed_L.setZero();
+  const double integral_time = ctl.integral_time;
+  ctl.integral_time = 0;
+  std::int64_t relaxed = 0;
+  auto done = [&] {
+    rep.unbalanced = unbalanced_ratio(s, sc);
+    rep.stress = s.stress();
+    return rep.unbalanced <= o.tol_unbalanced && std::abs(rep.stress(0, 0) - target_sxx) <= stress_tol * p;
+  };
+  while (!done() && relaxed < o.max_relax_steps) {
+    s.run(o.check_interval);
+    relaxed += o.check_interval;
+  }
+  ctl.integral_time = integral_time;
+  ctl.integral.setZero();
+  rep.relax_steps = relaxed;
+  rep.ok = relaxed < o.max_relax_steps || done();
+  return rep;
+}
+
 RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolveOptions& o,
                                RveScratch& sc) {
   RveSolveReport rep;
@@ -42,11 +105,7 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
   ctl.stress_controlled = {false, false};
   const double dt = s.dt;
   // Inertia number with the mean diameter, the grain density and the current pressure.
-  const auto& p = s.particles;
-  double dmean = 0;
-  for (double r : p.r) dmean += 2 * r;
-  dmean /= static_cast<double>(p.size());
-  const double rho = p.m[0] / (kPi * p.r[0] * p.r[0]);
+  const auto [dmean, rho] = inertia_scale(s.particles);
   const Mat2 sig0 = s.stress();
   // Floors: the case's p_floor, and the pressure of a contact strain of 1e-9 (an
   // unloaded lattice has none: its inertia number is meaningless).
@@ -73,6 +132,10 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
     rep.inertia = pressure > 0 ? de / (static_cast<double>(n) * dt) * dmean * std::sqrt(rho / pressure) : 0.0;
   }
   ctl.imposed_L.setZero();
+  // The relaxation only looks for the equilibrium at the fixed cell: its damping is a
+  // numerical choice (the deformation phase keeps the model's, which shapes the response).
+  const double alpha = s.local_damping;
+  if (o.relax_damping >= 0) s.local_damping = o.relax_damping;
   std::int64_t relaxed = 0;
   double ub = unbalanced_ratio(s, sc);
   while (!(ub <= o.tol_unbalanced)) {
@@ -81,6 +144,7 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
     relaxed += o.check_interval;
     ub = unbalanced_ratio(s, sc);
   }
+  s.local_damping = alpha;
   rep.relax_steps = relaxed;
   rep.unbalanced = ub;
   rep.ok = ub <= o.tol_unbalanced;

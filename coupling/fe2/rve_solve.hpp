@@ -27,6 +27,7 @@ struct RveSolveOptions {
   int check_interval = 20;       // relaxation steps between two checks
   std::int64_t max_relax_steps = 20000;  // no equilibrium after this many: failure
   double p_floor = 0;            // pressure used in I when the RVE's own is smaller (Pa)
+  double relax_damping = -1;     // Cundall alpha of the relaxation phase (< 0: the model's)
 };
 
 struct RveSolveReport {
@@ -51,5 +52,14 @@ double unbalanced_ratio(const dem::DemSystem& s, RveScratch& scratch);
 // The solve; `s` holds the converged state on entry and the trial state on exit.
 RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolveOptions& o,
                                RveScratch& scratch);
+
+// Mixed control, the pure-DEM reference of the elementary biaxial test under the FE²
+// solve's own quasi-static protocol: the cell's yy strain changes by d_eyy at the inertia
+// number o.max_inertia while sigma_xx is servo-held at target_sxx (PI servo, state kept in
+// s.cell.control across increments), then yy is held and the disks relax, the servo still
+// on (proportional only: nothing dilates any more), until the unbalanced force ratio is
+// below o.tol_unbalanced and |sigma_xx - target| <= stress_tol |target|.
+RveSolveReport solve_mixed_increment(dem::DemSystem& s, double d_eyy, double target_sxx, double stress_tol,
+                                     const RveSolveOptions& o, RveScratch& scratch);
 
 }  // namespace fdem::fe2

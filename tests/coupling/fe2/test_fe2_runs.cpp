@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -95,6 +96,56 @@ TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
     umax = std::max(umax, std::abs(a[i]));
   }
   EXPECT_GT(umax, 0.0);  // something happened
+}
+
+TEST(Fe2Runs, RestartWithExtrapolatingPredictorAndPerturbationTangent) {
+  // The predictor continues the previous increment (saved in the checkpoint) and the
+  // perturbation tangent is asked for on demand: a restart still gives the same bits.
+  auto j = small_case();
+  j["static"]["predictor"] = "extrapolate";
+  j["rve"]["tangent"] = "perturbation";
+  ASSERT_EQ(run(j, "extrapolate_full", 1), 0);
+  fs::create_directories(kDir + "/extrapolate_restart");
+  for (const auto& e : fs::directory_iterator(kDir + "/extrapolate_full"))
+    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
+      fs::copy_file(e.path(), kDir + "/extrapolate_restart/" + e.path().filename().string(),
+                    fs::copy_options::overwrite_existing);
+  ASSERT_EQ(run(j, "extrapolate_restart", 1, kDir + "/extrapolate_full/checkpoint_2.h5"), 0);
+  const auto a = last_fields("extrapolate_full"), b = last_fields("extrapolate_restart");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "restart differs at entry " << i;
+  // It converged to the same state as the tangent predictor, to the Newton tolerance.
+  ASSERT_EQ(run(small_case(), "tangent_predictor", 1), 0);
+  const auto c = last_fields("tangent_predictor");
+  const std::size_t nu = c.size() / 2;  // compare the displacements (first part)
+  double umax = 0, diff = 0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    umax = std::max(umax, std::abs(c[i]));
+    diff = std::max(diff, std::abs(a[i] - c[i]));
+  }
+  EXPECT_LT(diff, 1e-3 * umax);
+}
+
+TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
+  // One element, one tiny step; the references (continuous and incremental) of 0.3 %.
+  auto j = small_case();
+  j["mesh"]["nx"] = 1;
+  j["mesh"]["lx"] = 0.01;
+  j["analysis"]["t_end"] = 0.25;
+  j["output"]["rve_points"] = core::Json::array();
+  j["rve"]["dem_reference"] = core::Json::parse(R"({"enabled": true, "axial_strain": 0.003, "increment": 0.001,
+                                                    "lateral_stress": -1.0e5, "samples": 10})");
+  ASSERT_EQ(run(j, "reference", 1), 0);
+  core::H5File f(kDir + "/reference/run.h5", core::H5File::Mode::Read);
+  const auto eyy = f.read_doubles("/series/dem_inc_eyy"), sxx = f.read_doubles("/series/dem_inc_sxx"),
+             syy = f.read_doubles("/series/dem_inc_syy");
+  ASSERT_EQ(eyy.size(), 4u);  // the start and 3 increments
+  for (std::size_t k = 1; k < eyy.size(); ++k) {
+    EXPECT_NEAR(eyy[k], std::pow(1 - 1e-3, static_cast<double>(k)) - 1, 1e-12);
+    EXPECT_LE(std::abs(sxx[k] + 1e5), 3e-3 * 1e5);
+    EXPECT_LT(syy[k], syy[k - 1]);  // compression grows
+  }
+  EXPECT_FALSE(f.read_doubles("/series/dem_syy").empty());
 }
 
 namespace {

@@ -1,0 +1,124 @@
+// The RVE solve's bookkeeping and the pure-DEM reference protocol:
+//  - perturbation tangent on demand: the Newton solver's second call of an iteration
+//    (same increment, now wanting the tangent) reuses the stress solve, so a perturbation
+//    tangent costs 3 more solves, not 4, and an iterate that converges costs 1; the tangent
+//    equals the one computed in a single call; once per step (modified Newton) it is
+//    computed only at the step's first request;
+//  - solve_mixed_increment (the incremental reference of cases/fe2_biaxial): the yy strain
+//    of every increment is exact, sigma_xx ends within its tolerance of the target, the
+//    RVE is in equilibrium, and the deviator grows under axial compression.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "coupling/fe2/rve_material.hpp"
+#include "fe2_test_util.hpp"
+#include "fem/mesh_generators.hpp"
+
+using namespace fdem;
+using namespace fdem::fe2;
+using namespace fdem::fem;
+
+namespace {
+const RveSnapshot& packing_snapshot() {
+  static const RveSnapshot snap = [] {
+    const auto m = fe2test::packing_model();
+    auto s = prepare_random_rve(fe2test::packing_spec(), m);
+    return initial_snapshot(s, 1e-4, 200000);
+  }();
+  return snap;
+}
+
+struct OnePoint {
+  std::shared_ptr<RveMaterial> mat;
+  std::unique_ptr<FeModel> model;
+  std::vector<MaterialState> states;
+  explicit OnePoint(bool every_iteration) {
+    RveMaterialOptions o;
+    o.model = fe2test::packing_model();
+    o.solve.tol_unbalanced = 1e-4;
+    o.tangent = TangentKind::Perturbation;
+    o.tangent_every_iteration = every_iteration;
+    mat = std::make_shared<RveMaterial>(packing_snapshot(), o);
+    RectangleSpec rs;
+    rs.type = ElementType::Q4;
+    rs.lx = rs.ly = 0.01;
+    rs.nx = rs.ny = 1;
+    model = std::make_unique<FeModel>(rectangle_mesh(rs), Integration::Full,
+                                      std::vector<std::shared_ptr<const Material>>{mat});
+    states.assign(model->n_points(), MaterialState{});
+    mat->attach(*model, states);
+  }
+};
+}  // namespace
+
+TEST(Fe2TangentOnDemand, SecondCallReusesTheSolveAndGivesTheSameTangent) {
+  omp_set_num_threads(1);
+  Mat2 dH;
+  dH << 3e-5, 1e-5, 0.0, -1e-4;
+  // One call with the tangent (what a solver without tangent_on_demand does).
+  OnePoint a(true);
+  MaterialState ta;
+  const auto ra = a.mat->update(dH, a.states[0], ta, true);
+  ASSERT_TRUE(ra.ok);
+  EXPECT_EQ(a.mat->solves(), 4);
+  // The on-demand sequence: stress first (1 solve), then the tangent (3 more).
+  OnePoint b(true);
+  EXPECT_TRUE(b.mat->tangent_on_demand());
+  MaterialState tb;
+  const auto r1 = b.mat->update(dH, b.states[0], tb, false);
+  EXPECT_EQ(b.mat->solves(), 1);
+  const auto r2 = b.mat->update(dH, b.states[0], tb, true);
+  EXPECT_EQ(b.mat->solves(), 4);
+  EXPECT_EQ(r1.stress, ra.stress);
+  EXPECT_EQ(r2.stress, ra.stress);
+  EXPECT_EQ(tb.stress, ta.stress);
+  EXPECT_EQ(r2.tangent, ra.tangent);  // same solves from the same state: same bits
+  // A different increment is a new solve.
+  b.mat->update(1.01 * dH, b.states[0], tb, false);
+  EXPECT_EQ(b.mat->solves(), 5);
+}
+
+TEST(Fe2TangentOnDemand, OncePerStepKeepsTheFirstTangentUntilTheCommit) {
+  omp_set_num_threads(1);
+  Mat2 dH;
+  dH << 3e-5, 1e-5, 0.0, -1e-4;
+  OnePoint p(false);
+  MaterialState t;
+  const auto r1 = p.mat->update(dH, p.states[0], t, true);
+  EXPECT_EQ(p.mat->solves(), 4);
+  // A second iterate of the same step: its stress is solved, the tangent is the step's.
+  const auto r2 = p.mat->update(1.2 * dH, p.states[0], t, true);
+  EXPECT_EQ(p.mat->solves(), 5);
+  EXPECT_EQ(r2.tangent, r1.tangent);
+  EXPECT_NE(r2.stress, r1.stress);
+  // After the commit the next step computes a new one.
+  p.mat->commit(t, p.states[0]);
+  MaterialState t2;
+  const auto r3 = p.mat->update(dH, p.states[0], t2, true);
+  EXPECT_EQ(p.mat->solves(), 9);
+  EXPECT_NE(r3.tangent, r1.tangent);
+}
+
+TEST(Fe2MixedIncrement, ExactAxialStrainHeldLateralStressAndEquilibrium) {
+  const auto m = fe2test::packing_model();
+  dem::DemSystem s = build_rve(packing_snapshot(), m);
+  const double h0 = s.cell.h(1, 1);
+  const Mat2 sig0 = s.stress();
+  RveSolveOptions o;
+  o.tol_unbalanced = 1e-3;
+  RveScratch sc;
+  const double target = -1e5, tol = 3e-3;
+  double q_prev = sig0(0, 0) - sig0(1, 1);
+  for (int k = 1; k <= 3; ++k) {
+    const auto rep = solve_mixed_increment(s, -1e-3, target, tol, o, sc);
+    ASSERT_TRUE(rep.ok) << "increment " << k;
+    EXPECT_NEAR(s.cell.h(1, 1) / h0, std::pow(1 - 1e-3, k), 1e-14);
+    EXPECT_LE(std::abs(rep.stress(0, 0) - target), tol * 1e5);
+    EXPECT_LE(rep.unbalanced, o.tol_unbalanced);
+    EXPECT_LE(rep.inertia, o.max_inertia * (1 + 1e-12));
+    EXPECT_EQ(rep.stress, s.stress());
+    const double q = rep.stress(0, 0) - rep.stress(1, 1);  // > 0: sigma_yy more compressive
+    EXPECT_GT(q, q_prev) << "increment " << k;
+    q_prev = q;
+  }
+}
