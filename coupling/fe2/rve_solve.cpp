@@ -132,10 +132,6 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
     rep.inertia = pressure > 0 ? de / (static_cast<double>(n) * dt) * dmean * std::sqrt(rho / pressure) : 0.0;
   }
   ctl.imposed_L.setZero();
-  // The relaxation only looks for the equilibrium at the fixed cell: its damping is a
-  // numerical choice (the deformation phase keeps the model's, which shapes the response).
-  const double alpha = s.local_damping;
-  if (o.relax_damping >= 0) s.local_damping = o.relax_damping;
   std::int64_t relaxed = 0;
   double ub = unbalanced_ratio(s, sc);
   while (!(ub <= o.tol_unbalanced)) {
@@ -144,7 +140,6 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
     relaxed += o.check_interval;
     ub = unbalanced_ratio(s, sc);
   }
-  s.local_damping = alpha;
   rep.relax_steps = relaxed;
   rep.unbalanced = ub;
   rep.ok = ub <= o.tol_unbalanced;

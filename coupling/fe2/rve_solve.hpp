@@ -27,7 +27,6 @@ struct RveSolveOptions {
   int check_interval = 20;       // relaxation steps between two checks
   std::int64_t max_relax_steps = 20000;  // no equilibrium after this many: failure
   double p_floor = 0;            // pressure used in I when the RVE's own is smaller (Pa)
-  double relax_damping = -1;     // Cundall alpha of the relaxation phase (< 0: the model's)
 };
 
 struct RveSolveReport {
