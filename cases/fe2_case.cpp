@@ -153,8 +153,8 @@ void read_rve(Section& root, Fe2Spec& c) {
                       ? fe2::TangentKind::Network : fe2::TangentKind::Perturbation;
   c.rve.perturbation = r.real("perturbation", 1e-5, Range::positive(), "", "strain of each perturbation solve");
   c.rve.tangent_every_iteration =
-      r.choice("tangent_update", {"step", "iteration"}, "step",
-               "perturbation tangent once per load step (modified Newton) or at every iteration (full Newton)") ==
+      r.choice("tangent_update", {"iteration", "step"}, "iteration",
+               "perturbation tangent at every iteration (full Newton) or once per load step (modified Newton)") ==
       "iteration";
   c.rve.max_strain_increment = r.real("max_strain_increment", 0.02, Range::positive(), "",
                                       "largest |dH_ij| an RVE solve accepts (a larger Newton iterate cuts the step)");
@@ -310,7 +310,10 @@ void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& 
   std::int64_t steps = 0;
   for (int k = 0; k <= n_inc; ++k) {
     if (k > 0) {
-      const auto rep = fe2::solve_mixed_increment(si, -c.ref.increment, c.ref.lateral_stress, c.ref.stress_tol,
+      // Axial strain k * increment of the initial height (not compounded).
+      const double target = 1 - std::min(k * c.ref.increment, c.ref.axial_strain);
+      const double d_eyy = target * hi0(1, 1) / si.cell.h(1, 1) - 1;
+      const auto rep = fe2::solve_mixed_increment(si, d_eyy, c.ref.lateral_stress, c.ref.stress_tol,
                                                   mat.options().solve, sc);
       steps += rep.deform_steps + rep.relax_steps;
       if (!rep.ok) {

@@ -31,10 +31,11 @@ struct RveMaterialOptions {
   RveSolveOptions solve;
   TangentKind tangent = TangentKind::Network;
   double perturbation = 1e-5;  // strain of each perturbation solve
-  // Perturbation tangent once per load step (at the first iteration that needs one, kept
-  // through the step's cuts until the commit: a modified Newton at a quarter of the cost
-  // per iteration) or at every iteration (full Newton).
-  bool tangent_every_iteration = false;
+  // Perturbation tangent at every iteration (full Newton, the default) or once per load
+  // step (at the first iteration that needs one, kept through the step's cuts until the
+  // commit: a modified Newton at a quarter of the cost per iteration; it diverged past the
+  // peak of cases/fe2_biaxial, where the tangent changes within a step).
+  bool tangent_every_iteration = true;
   double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
   double max_strain_increment = 0.02;  // larger |dH_ij| in one solve: refused (wild iterate)
 };

@@ -23,6 +23,9 @@ inline LameCheck hollow_cylinder_elastic_start(fdem::core::Json j, const std::st
   using namespace fdem;
   namespace fs = std::filesystem;
   fs::create_directories(out);
+  // The moduli to compare with are the RVE's own (perturbation) ones, whatever tangent the
+  // case drives Newton with: the network operator is stiffer than the relaxed response.
+  j["rve"]["tangent"] = "perturbation";
   cases::RunOptions o;
   o.out_dir = out;
   o.case_path = out + "/case.json";

@@ -141,7 +141,7 @@ TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
              syy = f.read_doubles("/series/dem_inc_syy");
   ASSERT_EQ(eyy.size(), 4u);  // the start and 3 increments
   for (std::size_t k = 1; k < eyy.size(); ++k) {
-    EXPECT_NEAR(eyy[k], std::pow(1 - 1e-3, static_cast<double>(k)) - 1, 1e-12);
+    EXPECT_NEAR(eyy[k], -1e-3 * static_cast<double>(k), 1e-12);
     EXPECT_LE(std::abs(sxx[k] + 1e5), 3e-3 * 1e5);
     EXPECT_LT(syy[k], syy[k - 1]);  // compression grows
   }
