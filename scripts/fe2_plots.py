@@ -8,7 +8,7 @@
                                                 force chains of an RVE (rve.h5): line width
                                                 proportional to the normal force, broken
                                                 bonds in red
-  fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...]
+  fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...] [--zoom MM]
                                                 map of the second invariant of strain
   fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
                                                 radial displacement of the inner wall
@@ -148,6 +148,9 @@ def invariant(a):
         pc.set_clim(0, vmax)
         ax.add_collection(pc)
         ax.autoscale_view()
+        if a.zoom:  # the inner region, where the strain localizes (mm)
+            ax.set_xlim(0, a.zoom)
+            ax.set_ylim(0, a.zoom)
         ax.set_aspect("equal")
         ax.set_title(f"t = {t:.3g}")
         ax.set_xlabel("x [mm]")
@@ -183,6 +186,7 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--out", default=".")
     ap.add_argument("--point", default=None)
+    ap.add_argument("--zoom", type=float, default=None, help="invariant: show only x, y < ZOOM mm")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
     a = ap.parse_args()

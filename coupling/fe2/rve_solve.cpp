@@ -62,8 +62,8 @@ RveSolveReport solve_mixed_increment(dem::DemSystem& s, double d_eyy, double tar
   ctl.stress_controlled = {true, false};
   ctl.target_stress = Vec2(target_sxx, 0);
   ctl.stress_scale = p;
-  // Gains of cases' PI servo: full axial rate at a 2.5 % stress error, integral time of
-  // one deformation phase.
+  // Servo gains as in the continuous reference (cases/fe2_case.cpp): the full axial rate
+  // at a 2.5 % stress error; the integral time is one deformation phase.
   ctl.imposed_L.setZero();
   // h_yy grows by (1 + L_yy dt) per step: n steps make exactly (1 + d_eyy).
   ctl.imposed_L(1, 1) = (std::pow(1 + d_eyy, 1.0 / static_cast<double>(n)) - 1) / dt;

@@ -44,4 +44,12 @@ inline fe2::RandomRveSpec packing_spec() {
   s.seed = 5;
   return s;
 }
+// That packing, prepared once per test program and relaxed to 1e-4.
+inline const fe2::RveSnapshot& packing_snapshot() {
+  static const fe2::RveSnapshot snap = [] {
+    auto s = fe2::prepare_random_rve(packing_spec(), packing_model());
+    return fe2::initial_snapshot(s, 1e-4, 200000);
+  }();
+  return snap;
+}
 }  // namespace fe2test

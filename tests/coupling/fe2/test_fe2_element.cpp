@@ -14,16 +14,7 @@ using namespace fdem;
 using namespace fdem::fe2;
 using namespace fdem::fem;
 
-namespace {
-const RveSnapshot& packing_snapshot() {
-  static const RveSnapshot snap = [] {
-    const auto m = fe2test::packing_model();
-    auto s = prepare_random_rve(fe2test::packing_spec(), m);
-    return initial_snapshot(s, 1e-4, 200000);
-  }();
-  return snap;
-}
-}  // namespace
+using fe2test::packing_snapshot;
 
 TEST(Fe2Element, HomogeneousStrainReproducesStandaloneRve) {
   omp_set_num_threads(1);

@@ -18,15 +18,9 @@ using namespace fdem;
 using namespace fdem::fe2;
 using namespace fdem::fem;
 
+using fe2test::packing_snapshot;
+
 namespace {
-const RveSnapshot& packing_snapshot() {
-  static const RveSnapshot snap = [] {
-    const auto m = fe2test::packing_model();
-    auto s = prepare_random_rve(fe2test::packing_spec(), m);
-    return initial_snapshot(s, 1e-4, 200000);
-  }();
-  return snap;
-}
 
 struct OnePoint {
   std::shared_ptr<RveMaterial> mat;
