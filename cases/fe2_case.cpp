@@ -265,38 +265,34 @@ void write_rve_snapshot(core::H5File& f, const std::string& g, const dem::DemSys
 // The pure-DEM reference: the prepared RVE under L_yy imposed and sigma_xx servo-held.
 void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& out, const std::string& label) {
   dem::DemSystem s = fe2::build_rve(mat.initial(), mat.options().model);
-  const double d = fe2::mean_diameter(s.particles);
-  const double rho = s.particles.m[0] / (kPi * s.particles.r[0] * s.particles.r[0]);
+  const auto [d, rho] = fe2::inertia_scale(s.particles);
   const double p = std::abs(c.ref.lateral_stress);
   const double rate = c.ref.inertia / (d * std::sqrt(rho / p));
   auto& ctl = s.cell.control;
   ctl.imposed_L.setZero();
   ctl.imposed_L(1, 1) = -rate;
-  ctl.stress_controlled = {true, false};
-  ctl.target_stress = Vec2(c.ref.lateral_stress, 0);
-  ctl.stress_scale = p;
-  // PI servo (as cases/dem_biaxial): full axial rate at a 2.5% lateral stress error, and
-  // an integral time of 1% of the test, which removes the offset a proportional servo
-  // keeps while the sample dilates.
-  ctl.max_strain_rate = 10 * rate;
-  ctl.servo_gain = 40 * rate;
-  ctl.integral_time = 0.01 * c.ref.axial_strain / rate;
+  // An integral time of 1 % of the test removes the offset a proportional servo keeps
+  // while the sample dilates.
+  fe2::hold_lateral_stress(ctl, c.ref.lateral_stress, rate, 0.01 * c.ref.axial_strain / rate);
   ctl.integral.setZero();
   const Mat2 h0 = s.cell.h;
   const auto total = static_cast<std::int64_t>(std::ceil(c.ref.axial_strain / (rate * s.dt)));
   const std::int64_t chunk = std::max<std::int64_t>(1, total / c.ref.samples);
   std::fprintf(stderr, "[%s] pure-DEM reference: strain rate %.3g 1/s (I = %.2g), %lld steps\n", label.c_str(), rate,
                c.ref.inertia, static_cast<long long>(total));
+  // One point of a reference curve: small-strain measures of the cell (compression
+  // negative, as the FE side reports them) and the stress.
+  auto record = [&out](const std::string& prefix, const dem::DemSystem& r, const Mat2& h_start) {
+    const Mat2 sig = r.stress();
+    out.series(prefix + "exx", r.cell.h(0, 0) / h_start(0, 0) - 1);
+    out.series(prefix + "eyy", r.cell.h(1, 1) / h_start(1, 1) - 1);
+    out.series(prefix + "sxx", sig(0, 0));
+    out.series(prefix + "syy", sig(1, 1));
+    out.series(prefix + "sxy", 0.5 * (sig(0, 1) + sig(1, 0)));
+  };
   for (std::int64_t k = 0; k <= total; k += chunk) {
     if (k > 0) s.run(chunk);
-    const Mat2 sig = s.stress();
-    // Small-strain measures (compression negative), as the FE side reports them.
-    const double exx = s.cell.h(0, 0) / h0(0, 0) - 1, eyy = s.cell.h(1, 1) / h0(1, 1) - 1;
-    out.series("dem_exx", exx);
-    out.series("dem_eyy", eyy);
-    out.series("dem_sxx", sig(0, 0));
-    out.series("dem_syy", sig(1, 1));
-    out.series("dem_sxy", 0.5 * (sig(0, 1) + sig(1, 0)));
+    record("dem_", s, h0);
   }
   // The same RVE under the FE² solve's own protocol: axial increments at the RVE solve's
   // inertia number, each followed by a relaxation to the same unbalanced force ratio with
@@ -322,12 +318,7 @@ void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& 
         break;
       }
     }
-    const Mat2 sig = si.stress();
-    out.series("dem_inc_exx", si.cell.h(0, 0) / hi0(0, 0) - 1);
-    out.series("dem_inc_eyy", si.cell.h(1, 1) / hi0(1, 1) - 1);
-    out.series("dem_inc_sxx", sig(0, 0));
-    out.series("dem_inc_syy", sig(1, 1));
-    out.series("dem_inc_sxy", 0.5 * (sig(0, 1) + sig(1, 0)));
+    record("dem_inc_", si, hi0);
   }
   std::fprintf(stderr, "[%s] incremental pure-DEM reference: %d increments of %.3g, %lld DEM steps\n", label.c_str(), n_inc,
                c.ref.increment, static_cast<long long>(steps));

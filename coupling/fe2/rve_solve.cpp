@@ -1,5 +1,7 @@
 #include "coupling/fe2/rve_solve.hpp"
 
+#include "coupling/fe2/rve_preparation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,18 +37,18 @@ double unbalanced_ratio(const dem::DemSystem& s, RveScratch& sc) {
   return (fu / static_cast<double>(n)) / std::max(fmean, floor);
 }
 
-namespace {
-struct InertiaScale {
-  double dmean = 0, rho = 0;
-};
 InertiaScale inertia_scale(const dem::Particles& p) {
-  InertiaScale k;
-  for (double r : p.r) k.dmean += 2 * r;
-  k.dmean /= static_cast<double>(p.size());
-  k.rho = p.m[0] / (kPi * p.r[0] * p.r[0]);
-  return k;
+  return {mean_diameter(p), p.m[0] / (kPi * p.r[0] * p.r[0])};
 }
-}  // namespace
+
+void hold_lateral_stress(dem::CellControl& ctl, double target_sxx, double rate, double integral_time) {
+  ctl.stress_controlled = {true, false};
+  ctl.target_stress = Vec2(target_sxx, 0);
+  ctl.stress_scale = std::abs(target_sxx);
+  ctl.max_strain_rate = 10 * rate;
+  ctl.servo_gain = 40 * rate;
+  ctl.integral_time = integral_time;
+}
 
 RveSolveReport solve_mixed_increment(dem::DemSystem& s, double d_eyy, double target_sxx, double stress_tol,
                                      const RveSolveOptions& o, RveScratch& sc) {
@@ -59,17 +61,11 @@ RveSolveReport solve_mixed_increment(dem::DemSystem& s, double d_eyy, double tar
   const double rate = o.max_inertia / (k.dmean * std::sqrt(k.rho / p));
   const auto n = std::max<std::int64_t>(o.min_deform_steps, static_cast<std::int64_t>(std::ceil(std::abs(d_eyy) / (rate * dt))));
   const double r = std::abs(d_eyy) / (static_cast<double>(n) * dt);
-  ctl.stress_controlled = {true, false};
-  ctl.target_stress = Vec2(target_sxx, 0);
-  ctl.stress_scale = p;
-  // Servo gains as in the continuous reference (cases/fe2_case.cpp): the full axial rate
-  // at a 2.5 % stress error; the integral time is one deformation phase.
+  // The integral time is one deformation phase.
+  hold_lateral_stress(ctl, target_sxx, r, static_cast<double>(n) * dt);
   ctl.imposed_L.setZero();
   // h_yy grows by (1 + L_yy dt) per step: n steps make exactly (1 + d_eyy).
   ctl.imposed_L(1, 1) = (std::pow(1 + d_eyy, 1.0 / static_cast<double>(n)) - 1) / dt;
-  ctl.max_strain_rate = 10 * r;
-  ctl.servo_gain = 40 * r;
-  ctl.integral_time = static_cast<double>(n) * dt;
   const double h0 = s.cell.h(1, 1);
   s.run(n);
   rep.deform_steps = n;

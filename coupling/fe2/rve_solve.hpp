@@ -52,6 +52,18 @@ double unbalanced_ratio(const dem::DemSystem& s, RveScratch& scratch);
 RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolveOptions& o,
                                RveScratch& scratch);
 
+// Mean disk diameter and grain density: the scales of the inertia number
+// I = strain_rate d sqrt(rho / p).
+struct InertiaScale {
+  double dmean = 0, rho = 0;
+};
+InertiaScale inertia_scale(const dem::Particles& p);
+
+// sigma_xx servo-held at target_sxx (PI, DESIGN.md §2) for the mixed-control tests, with the
+// gains of cases/dem_biaxial scaled by the axial strain rate: the full rate at a 2.5 %
+// stress error, capped at 10 times the rate.
+void hold_lateral_stress(dem::CellControl& ctl, double target_sxx, double rate, double integral_time);
+
 // Mixed control, the pure-DEM reference of the elementary biaxial test under the FE²
 // solve's own quasi-static protocol: the cell's yy strain changes by d_eyy at the inertia
 // number o.max_inertia while sigma_xx is servo-held at target_sxx (PI servo, state kept in
