@@ -75,6 +75,10 @@ struct Fe2Spec {
   std::string where_points;
 };
 
+const char* tangent_name(fe2::TangentKind t) {
+  return t == fe2::TangentKind::Network ? "network" : t == fe2::TangentKind::Secant ? "secant" : "perturbation";
+}
+
 void read_rve(Section& root, Fe2Spec& c) {
   Section r = root.child("rve", true, "the RVE of every Gauss point (DESIGN.md §6)");
   c.source = r.choice("source", {"generate", "file", "lattice"}, "generate",
@@ -148,9 +152,13 @@ void read_rve(Section& root, Fe2Spec& c) {
     o.p_floor = s.real("p_floor", 0.0, Range::non_negative(), "Pa", "smallest pressure used in the inertia number");
     s.finish();
   }
-  c.rve.tangent = r.choice("tangent", {"network", "perturbation"}, "network",
-                           "contact-network elastic operator, or perturbation tangent (3 extra solves)") == "network"
-                      ? fe2::TangentKind::Network : fe2::TangentKind::Perturbation;
+  {
+    const std::string t = r.choice("tangent", {"network", "perturbation", "secant"}, "network",
+                                   "contact-network elastic operator, perturbation tangent (3 extra solves), or the "
+                                   "network operator with Broyden secant updates from the step's solves");
+    c.rve.tangent = t == "network" ? fe2::TangentKind::Network
+                    : t == "secant" ? fe2::TangentKind::Secant : fe2::TangentKind::Perturbation;
+  }
   c.rve.perturbation = r.real("perturbation", 1e-5, Range::positive(), "", "strain of each perturbation solve");
   c.rve.tangent_every_iteration =
       r.choice("tangent_update", {"iteration", "step"}, "iteration",
@@ -413,7 +421,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     if (p0 > 0) m << ", kappa = kn/p0 = " << core::fmt(rm.contact.kn / p0);
     log(m.str());
     const Mat3& D = mat->initial_info().tangent;
-    log(std::string("RVE initial tangent (") + (c.rve.tangent == fe2::TangentKind::Network ? "network" : "perturbation") +
+    log(std::string("RVE initial tangent (") + tangent_name(c.rve.tangent) +
         ", Voigt): D11 " + core::fmt(D(0, 0)) + " D12 " + core::fmt(D(0, 1)) + " D22 " + core::fmt(D(1, 1)) +
         " D33 " + core::fmt(D(2, 2)) + " Pa");
   }
@@ -439,7 +447,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   const int threads = omp_get_max_threads();
   std::fprintf(stderr, "[%s] %s: %d %s elements, %d Gauss points (RVEs), %s tangent, %d thread(s)\n", label.c_str(),
                c.title.c_str(), model->n_elements(), element_name(model->mesh().type).c_str(), model->n_points(),
-               c.rve.tangent == fe2::TangentKind::Network ? "network" : "perturbation", threads);
+               tangent_name(c.rve.tangent), threads);
 
   // --- output ---
   FeOutput out(opts.out_dir, *model, opts.case_path, opts.case_text, threads);

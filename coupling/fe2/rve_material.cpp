@@ -59,6 +59,10 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.trial_tangent.assign(np, Mat3::Zero());
   st.trial_valid.assign(np, 0);
   st.step_tangent.assign(np, 0);
+  st.secant_dH.assign(np, Mat2::Zero());
+  st.secant_stress.assign(np, Mat2::Zero());
+  st.secant_D.assign(np, Mat3::Zero());
+  st.secant_valid.assign(np, 0);
   const fem::Vec4 s0 = voigt4(initial_stress_);
   for (int e = 0; e < model.n_elements(); ++e) {
     if (&model.material(e) != this) continue;
@@ -86,6 +90,7 @@ void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePoin
   st.conv_info[k] = st.trial_info[k] = info;
   st.trial_valid[k] = 0;
   st.step_tangent[k] = 0;
+  st.secant_valid[k] = 0;
 }
 
 Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
@@ -158,7 +163,31 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     st.trial_dH[k] = dH;
     st.trial_stress[k] = sig;
     st.trial_valid[k] = 1;
+    if (options_.tangent == TangentKind::Secant) {
+      // Broyden's update from the previous solve of this step (or from the converged
+      // state), skipped when the strain change is too small to rise above the RVE's
+      // response scatter (about 1e-4 of the stress for re-solves of nearly equal increments).
+      const bool first = !st.secant_valid[k];
+      Mat3 D = first ? info.tangent : st.secant_D[k];
+      const Mat2 dH0 = first ? Mat2::Zero() : st.secant_dH[k];
+      const fem::Vec4 s0 = first ? converged.stress : voigt4(st.secant_stress[k]);
+      const Vec3 e = fem::strain_increment(dH - dH0);
+      const Vec3 de(e[0], e[1], 2 * e[2]);  // engineering shear, the tangent's convention
+      const Vec3 ds = (voigt4(sig) - s0).head<3>();
+      const double ee = de.squaredNorm();
+      // Safeguard: the measured stiffness along de must be positive and not above the
+      // network operator's (an unloading stiffness bounds the response from above); a
+      // change that breaks this is scatter or a contact event, not a tangent to learn.
+      const double k_meas = de.dot(ds), k_net = de.dot(info.tangent * de);
+      if (ee > 1e-6 * fem::strain_increment(dH).squaredNorm() && ee > 1e-18 && k_meas > 0 && k_meas <= k_net)
+        D += (ds - D * de) * de.transpose() / ee;
+      st.secant_D[k] = D;
+      st.secant_dH[k] = dH;
+      st.secant_stress[k] = sig;
+      st.secant_valid[k] = 1;
+    }
   }
+  if (options_.tangent == TangentKind::Secant) info.tangent = st.secant_D[k];
   trial.stress = voigt4(sig);
   const Vec3 de = fem::strain_increment(dH);
   trial.strain.head<3>() += de;
@@ -206,6 +235,7 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
   st.conv_info[k] = st.trial_info[k];
   st.trial_valid[k] = 0;
   st.step_tangent[k] = 0;
+  st.secant_valid[k] = 0;
   converged.regime = 0;
 }
 

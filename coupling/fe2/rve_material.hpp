@@ -24,7 +24,16 @@
 
 namespace fdem::fe2 {
 
-enum class TangentKind { Network, Perturbation };
+// Network: the contact-network elastic operator (DESIGN.md §6). Perturbation: three more
+// solves per Gauss point and iteration. Secant: the network operator of a step's first
+// solve, corrected after every solve of the step by Broyden's rank-one secant update
+//   D+ = D + (dsigma - D deps) deps^T / (deps . deps)
+// with the change (deps, dsigma) from the previous solve of the step (the first one: from
+// the converged state). No extra solve; it learns the RVE's softer response along the
+// directions Newton actually moves in (the network operator is an unloading stiffness:
+// past a peak it is tens of times too stiff there, and Newton then converges linearly at a
+// rate near 1). Not symmetric.
+enum class TangentKind { Network, Perturbation, Secant };
 
 struct RveMaterialOptions {
   RveModel model;
@@ -107,6 +116,10 @@ class RveMaterial final : public fem::Material {
     std::vector<Mat3> trial_tangent;  // the step's perturbation tangent
     std::vector<char> trial_valid;
     std::vector<char> step_tangent;  // a perturbation tangent of this load step exists
+    // Secant tangent: the last solve of the step (increment, stress, updated tangent).
+    std::vector<Mat2> secant_dH, secant_stress;
+    std::vector<Mat3> secant_D;
+    std::vector<char> secant_valid;
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
     std::vector<std::int64_t> solves;  // per slot (summed in slot order)

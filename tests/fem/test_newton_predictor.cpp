@@ -95,7 +95,9 @@ TEST(NewtonPredictor, LinearRampIsSolvedByTheExtrapolationItself) {
   int step = 0;
   while (!s.finished()) {
     const auto r = s.step();
-    if (++step > 1) EXPECT_EQ(r.iterations, 1) << "step " << step;
+    if (++step > 1) {
+      EXPECT_EQ(r.iterations, 1) << "step " << step;
+    }
   }
   // The homogeneous solution: u_x = nu/(1-nu) * 1e-3 x at the right side (plane strain).
   for (int n : m.node_sets.at("right"))

@@ -126,6 +126,52 @@ TEST(Fe2Runs, RestartWithExtrapolatingPredictorAndPerturbationTangent) {
   EXPECT_LT(diff, 1e-3 * umax);
 }
 
+TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
+  // A plastic path (frictional packing without bonds, 1 % axial strain in 5 steps): the
+  // network operator is an unloading stiffness there, the secant tangent learns the
+  // softer response from the step's own solves. Same equilibrium to the Newton tolerance,
+  // fewer iterations; its per-step memory starts at each commit, so a restart gives the
+  // same bits.
+  auto j = small_case();
+  j["rve"]["generate"]["bonds"] = false;
+  j["rve"]["solve"]["tol_unbalanced"] = 1e-3;
+  j["boundary"][3]["value"] = -1e-4;
+  j["static"] = core::Json::parse(R"({"dt": 0.2, "max_iterations": 60, "tol_residual": 3e-3,
+                                      "tol_displacement": 1.0, "predictor": "extrapolate"})");
+  j["output"]["checkpoint_every"] = 2;
+  ASSERT_EQ(run(j, "plastic_network", 1), 0);
+  j["rve"]["tangent"] = "secant";
+  ASSERT_EQ(run(j, "plastic_secant", 1), 0);
+  auto iterations = [](const std::string& name) {
+    core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
+    double n = 0;
+    for (double v : f.read_doubles("/series/iterations")) n += v;
+    return n;
+  };
+  const double n_net = iterations("plastic_network"), n_sec = iterations("plastic_secant");
+  std::printf("plastic path, 5 steps: %.0f iterations with the network operator, %.0f with the secant tangent\n",
+              n_net, n_sec);
+  EXPECT_LT(n_sec, n_net);
+  const auto a = last_fields("plastic_network"), b = last_fields("plastic_secant");
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t nu = 2 * 13;  // the displacements of the 13 nodes come first
+  double umax = 0, diff = 0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    umax = std::max(umax, std::abs(a[i]));
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+  }
+  EXPECT_LT(diff, 2e-2 * umax);  // both within the residual tolerance of one equilibrium
+  fs::create_directories(kDir + "/plastic_secant_restart");
+  for (const auto& e : fs::directory_iterator(kDir + "/plastic_secant"))
+    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
+      fs::copy_file(e.path(), kDir + "/plastic_secant_restart/" + e.path().filename().string(),
+                    fs::copy_options::overwrite_existing);
+  ASSERT_EQ(run(j, "plastic_secant_restart", 1, kDir + "/plastic_secant/checkpoint_2.h5"), 0);
+  const auto c = last_fields("plastic_secant_restart");
+  ASSERT_EQ(b.size(), c.size());
+  for (std::size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i], c[i]) << "restart differs at entry " << i;
+}
+
 TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
   // One element, one tiny step; the references (continuous and incremental) of 0.3 %.
   auto j = small_case();

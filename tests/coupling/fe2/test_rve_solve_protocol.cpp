@@ -4,6 +4,10 @@
 //    tangent costs 3 more solves, not 4, and an iterate that converges costs 1; the tangent
 //    equals the one computed in a single call; once per step (modified Newton) it is
 //    computed only at the step's first request;
+//  - secant tangent: after a solve, D deps = dsigma exactly along the change from the
+//    previous solve of the step (the first: from the converged state), the network
+//    operator in the directions orthogonal to it; a change that would make the stiffness
+//    along deps negative or above the network's is not learnt; the commit starts over;
 //  - solve_mixed_increment (the incremental reference of cases/fe2_biaxial): the yy strain
 //    of every increment is exact, sigma_xx ends within its tolerance of the target, the
 //    RVE is in equilibrium, and the deviator grows under axial compression.
@@ -26,11 +30,11 @@ struct OnePoint {
   std::shared_ptr<RveMaterial> mat;
   std::unique_ptr<FeModel> model;
   std::vector<MaterialState> states;
-  explicit OnePoint(bool every_iteration) {
+  explicit OnePoint(bool every_iteration, TangentKind kind = TangentKind::Perturbation) {
     RveMaterialOptions o;
     o.model = fe2test::packing_model();
     o.solve.tol_unbalanced = 1e-4;
-    o.tangent = TangentKind::Perturbation;
+    o.tangent = kind;
     o.tangent_every_iteration = every_iteration;
     mat = std::make_shared<RveMaterial>(packing_snapshot(), o);
     RectangleSpec rs;
@@ -91,6 +95,59 @@ TEST(Fe2TangentOnDemand, OncePerStepKeepsTheFirstTangentUntilTheCommit) {
   const auto r3 = p.mat->update(dH, p.states[0], t2, true);
   EXPECT_EQ(p.mat->solves(), 9);
   EXPECT_NE(r3.tangent, r1.tangent);
+}
+
+namespace {
+Vec3 engineering(const Mat2& dH) { return {dH(0, 0), dH(1, 1), dH(0, 1) + dH(1, 0)}; }
+}  // namespace
+
+TEST(Fe2SecantTangent, SecantConditionAlongTheLastChangeNetworkElsewhere) {
+  omp_set_num_threads(1);
+  Mat2 dH1;
+  dH1 << 2e-4, 0.0, 0.0, -6e-4;  // sheared well into sliding
+  OnePoint net(true, TangentKind::Network), sec(true, TangentKind::Secant);
+  EXPECT_FALSE(sec.mat->symmetric_tangent());
+  EXPECT_FALSE(sec.mat->tangent_on_demand());
+  MaterialState tn, ts;
+  const auto rn = net.mat->update(dH1, net.states[0], tn, true);
+  const auto r1 = sec.mat->update(dH1, sec.states[0], ts, true);
+  ASSERT_TRUE(rn.ok && r1.ok);
+  EXPECT_EQ(r1.stress, rn.stress);  // the tangent kind does not change the solve
+  EXPECT_EQ(sec.mat->solves(), 1);
+  const Vec3 de1 = engineering(dH1), ds1 = r1.stress - sec.states[0].stress.head<3>();
+  // The response is softer than the network operator along de1: the update happened.
+  ASSERT_LT(de1.dot(ds1), de1.dot(rn.tangent * de1));
+  ASSERT_GT(de1.dot(ds1), 0.0);
+  EXPECT_LT((r1.tangent * de1 - ds1).norm(), 1e-9 * ds1.norm());
+  // Orthogonal to de1 the operator is the network's.
+  const Vec3 v = de1.cross(Vec3(0, 0, 1)).normalized(), w = de1.cross(v).normalized();
+  EXPECT_LT((r1.tangent * v - rn.tangent * v).norm(), 1e-9 * rn.tangent.norm());
+  EXPECT_LT((r1.tangent * w - rn.tangent * w).norm(), 1e-9 * rn.tangent.norm());
+  // A second iterate of the step learns along its change from the first.
+  const Mat2 dH2 = dH1 + Mat2{{-5e-5, 0.0}, {0.0, 0.0}};
+  const auto r2 = sec.mat->update(dH2, sec.states[0], ts, true);
+  const Vec3 de2 = engineering(dH2 - dH1), ds2 = r2.stress - r1.stress;
+  if (de2.dot(ds2) > 0 && de2.dot(ds2) <= de2.dot(rn.tangent * de2)) {
+    EXPECT_LT((r2.tangent * de2 - ds2).norm(), 1e-9 * ds2.norm());
+  } else {
+    EXPECT_EQ(r2.tangent, r1.tangent);  // safeguard: nothing learnt from that change
+  }
+  // The commit starts the next step from the network operator again: bring the network
+  // material to the same converged state (same solve, same bits), then compare.
+  const auto rn2 = net.mat->update(dH2, net.states[0], tn, true);
+  ASSERT_EQ(rn2.stress, r2.stress);
+  net.mat->commit(tn, net.states[0]);
+  sec.mat->commit(ts, sec.states[0]);
+  MaterialState tn3, ts3;
+  const Mat2 dH3 = 0.5 * dH1;
+  const auto n3 = net.mat->update(dH3, net.states[0], tn3, true);
+  const auto s3 = sec.mat->update(dH3, sec.states[0], ts3, true);
+  ASSERT_EQ(n3.stress, s3.stress);
+  const Vec3 de3 = engineering(dH3), ds3 = s3.stress - sec.states[0].stress.head<3>();
+  Mat3 expect = n3.tangent;
+  if (de3.dot(ds3) > 0 && de3.dot(ds3) <= de3.dot(n3.tangent * de3))
+    expect += (ds3 - n3.tangent * de3) * de3.transpose() / de3.squaredNorm();
+  EXPECT_LT((s3.tangent - expect).norm(), 1e-12 * expect.norm());
 }
 
 TEST(Fe2MixedIncrement, ExactAxialStrainHeldLateralStressAndEquilibrium) {
