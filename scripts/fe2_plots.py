@@ -8,6 +8,14 @@
                                                 force chains of an RVE (rve.h5): line width
                                                 proportional to the normal force, broken
                                                 bonds in red
+  fe2_plots.py chains    OUT_DIR --checkpoint FILE [--point Q|band|far] [--initial FILE]
+                                                the same for any Gauss point of a checkpoint
+                                                (every RVE is in it): Q, or the point of the
+                                                largest (band) or smallest (far) strain
+                                                invariant; normal forces from the overlaps
+                                                (width proportional, so k_n cancels), broken
+                                                bonds against the bonds of --initial (default:
+                                                the run's earliest checkpoint)
   fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...] [--zoom MM]
                                                 map of the second invariant of strain
   fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
@@ -80,7 +88,91 @@ def biaxial(a):
         print("  DEM eps_v %   " + " ".join(f"{np.interp(m, de, dv)*100:8.3f}" for m in marks))
 
 
+def _invariant(strain):
+    # sqrt(J2) of the in-plane strain tensors (xx, yy, xy, zz = 0), plane strain.
+    exx, eyy, exy = strain[:, 0], strain[:, 1], strain[:, 2]
+    m = (exx + eyy) / 3.0
+    return np.sqrt(0.5 * ((exx - m) ** 2 + (eyy - m) ** 2 + m ** 2) + exy ** 2)
+
+
+def _checkpoint_rve(path, q):
+    with h5py.File(path, "r") as f:
+        c = f["/checkpoint"]
+        po, ho = c["rve/particle_offset"][...], c["rve/history_offset"][...]
+        pd = c["rve/particle_data"][po[q]:po[q + 1]]
+        pid = c["rve/particle_id"][po[q]:po[q + 1]]
+        ids = c["rve/history_ids"][ho[q]:ho[q + 1]]
+        bonded = c["rve/history_bonded"][ho[q]:ho[q + 1]].astype(bool)
+        h = c["rve/cell"][q].reshape(2, 2)
+        t = c.attrs["time"] if "time" in c.attrs else float("nan")
+        strain = c["states/strain"][...]
+    return pd, pid, ids, bonded, h, t, strain
+
+
+def chains_from_checkpoint(a):
+    ck = a.checkpoint
+    with h5py.File(ck, "r") as f:
+        strain = f["/checkpoint/states/strain"][...]
+        ngp = f["/checkpoint/states/slot"].shape[0]
+    inv = _invariant(strain)
+    q = int(np.argmax(inv)) if a.point == "band" else int(np.argmin(inv)) if a.point == "far" else int(a.point or 0)
+    pd, pid, ids, bonded, h, t, _ = _checkpoint_rve(ck, q)
+    initial = a.initial
+    if initial is None:
+        cks = [n for n in os.listdir(a.dir) if n.startswith("checkpoint_") and n[11:-3].isdigit()]
+        initial = os.path.join(a.dir, min(cks, key=lambda n: int(n[11:-3])))
+    _, _, ids0, bonded0, _, _, _ = _checkpoint_rve(initial, q)
+    x, r = pd[:, 0:2], pd[:, 6]
+    index = {int(i): k for k, i in enumerate(pid)}
+    hinv = np.linalg.inv(h)
+
+    def branch(i, j):
+        dx = x[j] - x[i]
+        sd = hinv @ dx
+        sd -= np.round(sd)
+        return h @ sd
+
+    segs, fn = [], []
+    for (a_id, b_id) in ids:
+        i, j = index[int(a_id)], index[int(b_id)]
+        d = branch(i, j)
+        overlap = r[i] + r[j] - np.hypot(*d)
+        if overlap > 0:
+            segs.append([x[i], x[i] + d])
+            fn.append(overlap)
+    now = {tuple(sorted(map(int, p))) for p, b in zip(ids, bonded) if b}
+    gone = [p for p, b in zip(ids0, bonded0) if b and tuple(sorted(map(int, p))) not in now]
+    bsegs = []
+    for (a_id, b_id) in gone:
+        i, j = index[int(a_id)], index[int(b_id)]
+        bsegs.append([x[i], x[i] + branch(i, j)])
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for xi, ri in zip(x, r):
+        ax.add_patch(plt.Circle(xi, ri, fc="0.92", ec="0.7", lw=0.3))
+    fn = np.array(fn)
+    if len(fn):
+        ax.add_collection(LineCollection(np.array(segs), linewidths=4.0 * fn / fn.max(), colors="k"))
+    if bsegs:
+        ax.add_collection(LineCollection(np.array(bsegs), linewidths=1.2, colors="r", linestyles="--"))
+    corners = np.array([[0, 0], h[:, 0], h[:, 0] + h[:, 1], h[:, 1], [0, 0]])
+    ax.plot(corners[:, 0], corners[:, 1], "b-", lw=0.8)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
+        per_element = ngp // f["/mesh/connectivity"].shape[0]
+    e, g = divmod(q, per_element)
+    ax.set_title(f"RVE of element {e}, Gauss point {g} ({os.path.basename(ck)}): strain invariant "
+                 f"{inv[q]:.3g}\nnormal forces (black, from overlaps), broken bonds (red, {len(bsegs)})", fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    fig.tight_layout()
+    tag = a.point if a.point in ("band", "far") else f"gp{q}"
+    print("wrote", save(fig, a.out, f"fe2_chains_{tag}.png"), f"(Gauss point {q}, invariant {inv[q]:.3g})")
+
+
 def chains(a):
+    if a.checkpoint:
+        return chains_from_checkpoint(a)
     with h5py.File(os.path.join(a.dir, "rve.h5"), "r") as f:
         pts = sorted(f["/rve"].keys(), key=int)
         q = a.point if a.point is not None else pts[0]
@@ -189,6 +281,8 @@ def main():
     ap.add_argument("--zoom", type=float, default=None, help="invariant: show only x, y < ZOOM mm")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
+    ap.add_argument("--checkpoint", default=None, help="chains: take the RVE from this checkpoint")
+    ap.add_argument("--initial", default=None, help="chains --checkpoint: bonds of this checkpoint are the initial ones")
     a = ap.parse_args()
     {"biaxial": biaxial, "chains": chains, "invariant": invariant, "inner": inner}[a.what](a)
 
