@@ -60,6 +60,8 @@ struct Fe2Spec {
   double t_end = 1;
   NewtonOptions newton;
   bool log_iterations = false;
+  int settle_events = 0;          // rve.settle.max_events
+  double settle_threshold = 0.01;  // rve.settle.threshold
   // rve
   std::string source, file, where_file;
   fe2::RandomRveSpec gen;
@@ -166,6 +168,16 @@ void read_rve(Section& root, Fe2Spec& c) {
       "iteration";
   c.rve.max_strain_increment = r.real("max_strain_increment", 0.02, Range::positive(), "",
                                       "largest |dH_ij| an RVE solve accepts (a larger Newton iterate cuts the step)");
+  {
+    Section d = r.child("settle", false,
+                        "when Newton stalls below dt_min: let metastable RVEs settle at their fixed cell and go on "
+                        "(RveMaterial::settle)");
+    c.settle_events = static_cast<int>(d.integer("max_events", 0, Range::closed(0, 1e6),
+                                                 "settle events allowed in a run (0: a stall ends the run)"));
+    c.settle_threshold = d.real("threshold", 0.01, Range::positive(), "",
+                                "relative stress change that makes a settled RVE the converged one");
+    d.finish();
+  }
   c.rve.density = r.real("macro_density", 2000, Range::positive(), "kg/m^3", "macro density (reported only)");
   {
     Section d = r.child("dem_reference", false,
@@ -500,8 +512,10 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     }
     rh5.flush();
   };
+  int settles = 0;  // settle events so far (rve.settle)
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", solver.time());
+    out.series("settle_events", settles);
     out.series("iterations", r.iterations);
     out.series("cuts", r.cuts);
     // Means over the model (area-weighted Gauss points): the homogeneous element tests.
@@ -538,7 +552,32 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   core::Progress progress(label, 0, opts.progress);
   try {
     while (!solver.finished()) {
-      const auto r = solver.step();
+      NewtonStepReport r;
+      try {
+        r = solver.step();
+      } catch (const RunError&) {
+        // A stall at dt_min: if metastable RVEs are the cause, they settle at their fixed
+        // cells and the next steps restore the macro equilibrium from that state.
+        if (settles >= c.settle_events) throw;
+        std::vector<MaterialState> st(solver.states().begin(), solver.states().end());
+        const auto changed = mat->settle(st, c.settle_threshold);
+        if (changed.empty()) throw;
+        std::vector<double> du(model->n_dofs(), 0.0), fint(model->n_dofs(), 0.0);
+        std::vector<MaterialState> trial(st);
+        ElementBuffer buf;
+        internal_force(*model, du, st, trial, fint, buf);
+        const std::vector<double> u(solver.displacement().begin(), solver.displacement().end());
+        const std::vector<double> dprev(solver.previous_increment().begin(), solver.previous_increment().end());
+        solver.restore(solver.time(), no.dt, u, fint, st, dprev, solver.previous_dt());
+        ++settles;
+        std::ostringstream m;
+        m << "t=" << core::fmt(solver.time()) << ": Newton stalled; " << changed.size()
+          << " metastable RVE(s) settled at their fixed cells (first: element " << changed[0] / model->ngp()
+          << ", Gauss point " << changed[0] % model->ngp() << "); going on from that state (settle event " << settles
+          << " of " << c.settle_events << ")";
+        log(m.str());
+        continue;
+      }
       ++step;
       record(r);
       if (opts.progress)

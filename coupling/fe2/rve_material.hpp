@@ -81,6 +81,17 @@ class RveMaterial final : public fem::Material {
   // their initial states (slot, stress of the prepared RVE). Sizes the per-thread
   // workspaces for omp_get_max_threads().
   void attach(const fem::FeModel& model, std::span<fem::MaterialState> states);
+  // A converged RVE can be metastable: accepted when its unbalanced force ratio dipped
+  // below the tolerance while its structure was about to give way (a buckling force chain
+  // in a shear band), so that the next solve from it, however small the increment, ends
+  // in another state (measured: -17 % of sigma_xx after 5,000 relaxation steps at an
+  // increment of 1e-7). Newton then has no equilibrium near the last state. settle()
+  // continues every converged RVE at its fixed cell (min_deform_steps of its own motion,
+  // then the relaxation of a solve) and makes the result the converged state of the
+  // points whose stress changed by more than `threshold` (relative, Frobenius) — they and
+  // `states` (their stress) are updated, the others are left untouched. Returns the slots
+  // that changed. Parallel over Gauss points like update().
+  std::vector<std::int64_t> settle(std::span<fem::MaterialState> states, double threshold);
   // Restart: replaces the converged RVE of slot k and its internal variables.
   void restore(std::int64_t k, const RveSnapshot& snap, const RvePointInfo& info);
 

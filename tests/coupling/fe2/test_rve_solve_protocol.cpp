@@ -8,6 +8,8 @@
 //    previous solve of the step (the first: from the converged state), the network
 //    operator in the directions orthogonal to it; a change that would make the stiffness
 //    along deps negative or above the network's is not learnt; the commit starts over;
+//  - settle: a converged RVE accepted far from rest (loose tolerance) moves when continued
+//    at its fixed cell and becomes the converged state (stress updated); one at rest stays;
 //  - solve_mixed_increment (the incremental reference of cases/fe2_biaxial): the yy strain
 //    of every increment is exact, sigma_xx ends within its tolerance of the target, the
 //    RVE is in equilibrium, and the deviator grows under axial compression.
@@ -30,12 +32,17 @@ struct OnePoint {
   std::shared_ptr<RveMaterial> mat;
   std::unique_ptr<FeModel> model;
   std::vector<MaterialState> states;
-  explicit OnePoint(bool every_iteration, TangentKind kind = TangentKind::Perturbation) {
+  static RveMaterialOptions options(bool every_iteration, TangentKind kind) {
     RveMaterialOptions o;
     o.model = fe2test::packing_model();
     o.solve.tol_unbalanced = 1e-4;
     o.tangent = kind;
     o.tangent_every_iteration = every_iteration;
+    return o;
+  }
+  explicit OnePoint(bool every_iteration, TangentKind kind = TangentKind::Perturbation)
+      : OnePoint(options(every_iteration, kind)) {}
+  explicit OnePoint(const RveMaterialOptions& o) {
     mat = std::make_shared<RveMaterial>(packing_snapshot(), o);
     RectangleSpec rs;
     rs.type = ElementType::Q4;
@@ -148,6 +155,34 @@ TEST(Fe2SecantTangent, SecantConditionAlongTheLastChangeNetworkElsewhere) {
   if (de3.dot(ds3) > 0 && de3.dot(ds3) <= de3.dot(n3.tangent * de3))
     expect += (ds3 - n3.tangent * de3) * de3.transpose() / de3.squaredNorm();
   EXPECT_LT((s3.tangent - expect).norm(), 1e-12 * expect.norm());
+}
+
+TEST(Fe2Settle, AStateAcceptedFarFromRestSettlesOneAtRestStays) {
+  omp_set_num_threads(1);
+  Mat2 dH;
+  dH << 4e-4, 0.0, 0.0, -1e-3;
+  // A loose relaxation tolerance commits a state that is still moving.
+  RveMaterialOptions lo = OnePoint::options(true, TangentKind::Network);
+  lo.solve.tol_unbalanced = 0.2;
+  OnePoint loose(lo);
+  MaterialState t;
+  ASSERT_TRUE(loose.mat->update(dH, loose.states[0], t, true).ok);
+  loose.mat->commit(t, loose.states[0]);
+  // The same state in a material with the strict tolerance of the other tests.
+  OnePoint strict(true, TangentKind::Network);
+  strict.mat->restore(0, loose.mat->converged_snapshot(0), loose.mat->converged_info(0));
+  strict.states[0] = loose.states[0];
+  const Vec4 before = strict.states[0].stress;
+  const auto moved = strict.mat->settle(strict.states, 1e-3);
+  ASSERT_EQ(moved.size(), 1u);  // the other points hold the prepared RVE, at rest
+  EXPECT_EQ(moved[0], 0);
+  EXPECT_GT((strict.states[0].stress - before).norm(), 1e-3 * before.norm());
+  EXPECT_LE(strict.mat->converged_info(0).unbalanced, 1e-4);
+  EXPECT_EQ(strict.states[0].strain, loose.states[0].strain);  // at its fixed cell
+  // Now at rest (a second settle moves it by about 1e-6): nothing changes.
+  const Vec4 settled = strict.states[0].stress;
+  EXPECT_TRUE(strict.mat->settle(strict.states, 1e-3).empty());
+  EXPECT_EQ(strict.states[0].stress, settled);
 }
 
 TEST(Fe2MixedIncrement, ExactAxialStrainHeldLateralStressAndEquilibrium) {
