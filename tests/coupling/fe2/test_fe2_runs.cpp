@@ -62,6 +62,14 @@ int run(const core::Json& j, const std::string& name, int threads, const std::st
   return rc;
 }
 
+// A restarted run reuses the cached RVE preparation of its own folder: copy it there.
+void share_prepared_rve(const std::string& from, const std::string& to) {
+  fs::create_directories(kDir + "/" + to);
+  for (const auto& e : fs::directory_iterator(kDir + "/" + from))
+    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
+      fs::copy_file(e.path(), kDir + "/" + to + "/" + e.path().filename().string(), fs::copy_options::overwrite_existing);
+}
+
 // Last output's displacement and Gauss-point stress.
 std::vector<double> last_fields(const std::string& name) {
   core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
@@ -79,11 +87,7 @@ TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
   ASSERT_EQ(run(small_case(), "full", 1), 0);
   ASSERT_TRUE(fs::exists(kDir + "/full/checkpoint_2.h5"));
   ASSERT_TRUE(fs::exists(kDir + "/full/rve.h5"));
-  // The restarted run reuses the cached RVE preparation of its own folder.
-  fs::create_directories(kDir + "/restart");
-  for (const auto& e : fs::directory_iterator(kDir + "/full"))
-    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
-      fs::copy_file(e.path(), kDir + "/restart/" + e.path().filename().string(), fs::copy_options::overwrite_existing);
+  share_prepared_rve("full", "restart");
   ASSERT_EQ(run(small_case(), "restart", 1, kDir + "/full/checkpoint_2.h5"), 0);
   ASSERT_EQ(run(small_case(), "two_threads", 2), 0);
   const auto a = last_fields("full"), b = last_fields("restart"), c = last_fields("two_threads");
@@ -105,11 +109,7 @@ TEST(Fe2Runs, RestartWithExtrapolatingPredictorAndPerturbationTangent) {
   j["static"]["predictor"] = "extrapolate";
   j["rve"]["tangent"] = "perturbation";
   ASSERT_EQ(run(j, "extrapolate_full", 1), 0);
-  fs::create_directories(kDir + "/extrapolate_restart");
-  for (const auto& e : fs::directory_iterator(kDir + "/extrapolate_full"))
-    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
-      fs::copy_file(e.path(), kDir + "/extrapolate_restart/" + e.path().filename().string(),
-                    fs::copy_options::overwrite_existing);
+  share_prepared_rve("extrapolate_full", "extrapolate_restart");
   ASSERT_EQ(run(j, "extrapolate_restart", 1, kDir + "/extrapolate_full/checkpoint_2.h5"), 0);
   const auto a = last_fields("extrapolate_full"), b = last_fields("extrapolate_restart");
   ASSERT_EQ(a.size(), b.size());
@@ -161,11 +161,7 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
     diff = std::max(diff, std::abs(a[i] - b[i]));
   }
   EXPECT_LT(diff, 2e-2 * umax);  // both within the residual tolerance of one equilibrium
-  fs::create_directories(kDir + "/plastic_secant_restart");
-  for (const auto& e : fs::directory_iterator(kDir + "/plastic_secant"))
-    if (e.path().filename().string().rfind("rve_prepared_", 0) == 0)
-      fs::copy_file(e.path(), kDir + "/plastic_secant_restart/" + e.path().filename().string(),
-                    fs::copy_options::overwrite_existing);
+  share_prepared_rve("plastic_secant", "plastic_secant_restart");
   ASSERT_EQ(run(j, "plastic_secant_restart", 1, kDir + "/plastic_secant/checkpoint_2.h5"), 0);
   const auto c = last_fields("plastic_secant_restart");
   ASSERT_EQ(b.size(), c.size());
