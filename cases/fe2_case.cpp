@@ -174,7 +174,7 @@ void read_rve(Section& root, Fe2Spec& c) {
                         "(RveMaterial::settle)");
     c.settle_events = static_cast<int>(d.integer("max_events", 0, Range::closed(0, 1e6),
                                                  "settle events allowed in a run (0: a stall ends the run)"));
-    c.settle_threshold = d.real("threshold", 0.01, Range::positive(), "",
+    c.settle_threshold = d.real("threshold", 0.01, Range::non_negative(), "",
                                 "relative stress change that makes a settled RVE the converged one");
     d.finish();
   }
