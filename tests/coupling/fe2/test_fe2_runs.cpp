@@ -130,8 +130,8 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
   // A plastic path (frictional packing without bonds, 1 % axial strain in 5 steps): the
   // network operator is an unloading stiffness there, the secant tangent learns the
   // softer response from the step's own solves. Same equilibrium to the Newton tolerance,
-  // fewer iterations; its per-step memory starts at each commit, so a restart gives the
-  // same bits.
+  // fewer iterations; its per-step memory starts at each commit and belongs to one Gauss
+  // point, so a restart and 2 threads give the same bits.
   auto j = small_case();
   j["rve"]["generate"]["bonds"] = false;
   j["rve"]["solve"]["tol_unbalanced"] = 1e-3;
@@ -166,6 +166,11 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
   const auto c = last_fields("plastic_secant_restart");
   ASSERT_EQ(b.size(), c.size());
   for (std::size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i], c[i]) << "restart differs at entry " << i;
+  // The secant memory is per Gauss point: 2 threads give the same bits.
+  ASSERT_EQ(run(j, "plastic_secant_2threads", 2), 0);
+  const auto d = last_fields("plastic_secant_2threads");
+  ASSERT_EQ(b.size(), d.size());
+  for (std::size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i], d[i]) << "2 threads differ at entry " << i;
 }
 
 TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
