@@ -77,8 +77,13 @@ struct Fe2Spec {
   std::string where_points;
 };
 
+// The case-file names of the tangents, in the order of the choice.
+constexpr std::pair<fe2::TangentKind, const char*> kTangents[] = {
+    {fe2::TangentKind::Network, "network"}, {fe2::TangentKind::Perturbation, "perturbation"}, {fe2::TangentKind::Secant, "secant"}};
 const char* tangent_name(fe2::TangentKind t) {
-  return t == fe2::TangentKind::Network ? "network" : t == fe2::TangentKind::Secant ? "secant" : "perturbation";
+  for (const auto& [k, name] : kTangents)
+    if (k == t) return name;
+  return "?";
 }
 
 void read_rve(Section& root, Fe2Spec& c) {
@@ -158,8 +163,8 @@ void read_rve(Section& root, Fe2Spec& c) {
     const std::string t = r.choice("tangent", {"network", "perturbation", "secant"}, "network",
                                    "contact-network elastic operator, perturbation tangent (3 extra solves), or the "
                                    "network operator with Broyden secant updates from the step's solves");
-    c.rve.tangent = t == "network" ? fe2::TangentKind::Network
-                    : t == "secant" ? fe2::TangentKind::Secant : fe2::TangentKind::Perturbation;
+    for (const auto& [k, name] : kTangents)
+      if (t == name) c.rve.tangent = k;
   }
   c.rve.perturbation = r.real("perturbation", 1e-5, Range::positive(), "", "strain of each perturbation solve");
   c.rve.tangent_every_iteration =
@@ -549,6 +554,28 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   if (c.ref.enabled && opts.restart.empty()) run_dem_reference(c, *mat, out, label);
   record(NewtonStepReport{});
   write_outputs();
+  // A stall at dt_min: if metastable RVEs are the cause, they settle at their fixed cells
+  // and the next steps restore the macro equilibrium from that state. False: none moved.
+  auto settle = [&]() {
+    std::vector<MaterialState> st(solver.states().begin(), solver.states().end());
+    const auto changed = mat->settle(st, c.settle_threshold);
+    if (changed.empty()) return false;
+    std::vector<double> du(model->n_dofs(), 0.0), fint(model->n_dofs(), 0.0);
+    std::vector<MaterialState> trial(st);
+    ElementBuffer buf;
+    internal_force(*model, du, st, trial, fint, buf);  // zero increments: the settled stresses
+    const std::vector<double> u(solver.displacement().begin(), solver.displacement().end());
+    const std::vector<double> dprev(solver.previous_increment().begin(), solver.previous_increment().end());
+    solver.restore(solver.time(), no.dt, u, fint, st, dprev, solver.previous_dt());
+    ++settles;
+    std::ostringstream m;
+    m << "t=" << core::fmt(solver.time()) << ": Newton stalled; " << changed.size()
+      << " metastable RVE(s) settled at their fixed cells (first: element " << changed[0] / model->ngp()
+      << ", Gauss point " << changed[0] % model->ngp() << "); going on from that state (settle event " << settles
+      << " of " << c.settle_events << ")";
+    log(m.str());
+    return true;
+  };
   core::Progress progress(label, 0, opts.progress);
   try {
     while (!solver.finished()) {
@@ -556,26 +583,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
       try {
         r = solver.step();
       } catch (const RunError&) {
-        // A stall at dt_min: if metastable RVEs are the cause, they settle at their fixed
-        // cells and the next steps restore the macro equilibrium from that state.
-        if (settles >= c.settle_events) throw;
-        std::vector<MaterialState> st(solver.states().begin(), solver.states().end());
-        const auto changed = mat->settle(st, c.settle_threshold);
-        if (changed.empty()) throw;
-        std::vector<double> du(model->n_dofs(), 0.0), fint(model->n_dofs(), 0.0);
-        std::vector<MaterialState> trial(st);
-        ElementBuffer buf;
-        internal_force(*model, du, st, trial, fint, buf);
-        const std::vector<double> u(solver.displacement().begin(), solver.displacement().end());
-        const std::vector<double> dprev(solver.previous_increment().begin(), solver.previous_increment().end());
-        solver.restore(solver.time(), no.dt, u, fint, st, dprev, solver.previous_dt());
-        ++settles;
-        std::ostringstream m;
-        m << "t=" << core::fmt(solver.time()) << ": Newton stalled; " << changed.size()
-          << " metastable RVE(s) settled at their fixed cells (first: element " << changed[0] / model->ngp()
-          << ", Gauss point " << changed[0] % model->ngp() << "); going on from that state (settle event " << settles
-          << " of " << c.settle_events << ")";
-        log(m.str());
+        if (settles >= c.settle_events || !settle()) throw;
         continue;
       }
       ++step;

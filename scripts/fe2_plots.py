@@ -104,9 +104,7 @@ def _checkpoint_rve(path, q):
         ids = c["rve/history_ids"][ho[q]:ho[q + 1]]
         bonded = c["rve/history_bonded"][ho[q]:ho[q + 1]].astype(bool)
         h = c["rve/cell"][q].reshape(2, 2)
-        t = c.attrs["time"] if "time" in c.attrs else float("nan")
-        strain = c["states/strain"][...]
-    return pd, pid, ids, bonded, h, t, strain
+    return pd, pid, ids, bonded, h
 
 
 def chains_from_checkpoint(a):
@@ -116,12 +114,12 @@ def chains_from_checkpoint(a):
         ngp = f["/checkpoint/states/slot"].shape[0]
     inv = _invariant(strain)
     q = int(np.argmax(inv)) if a.point == "band" else int(np.argmin(inv)) if a.point == "far" else int(a.point or 0)
-    pd, pid, ids, bonded, h, t, _ = _checkpoint_rve(ck, q)
+    pd, pid, ids, bonded, h = _checkpoint_rve(ck, q)
     initial = a.initial
     if initial is None:
         cks = [n for n in os.listdir(a.dir) if n.startswith("checkpoint_") and n[11:-3].isdigit()]
         initial = os.path.join(a.dir, min(cks, key=lambda n: int(n[11:-3])))
-    _, _, ids0, bonded0, _, _, _ = _checkpoint_rve(initial, q)
+    _, _, ids0, bonded0, _ = _checkpoint_rve(initial, q)
     x, r = pd[:, 0:2], pd[:, 6]
     index = {int(i): k for k, i in enumerate(pid)}
     hinv = np.linalg.inv(h)

@@ -88,9 +88,7 @@ void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePoin
   st.conv_snap[k] = snap;
   st.trial[k] = snap;
   st.conv_info[k] = st.trial_info[k] = info;
-  st.trial_valid[k] = 0;
-  st.step_tangent[k] = 0;
-  st.secant_valid[k] = 0;
+  st.new_step(k);
 }
 
 Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
@@ -233,9 +231,7 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
   st.conv_snap[k] = st.trial[k];
   st.conv[k] = build_rve(st.conv_snap[k], options_.model);
   st.conv_info[k] = st.trial_info[k];
-  st.trial_valid[k] = 0;
-  st.step_tangent[k] = 0;
-  st.secant_valid[k] = 0;
+  st.new_step(k);
   converged.regime = 0;
 }
 
@@ -244,37 +240,31 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
   const std::int64_t n = n_slots();
   std::vector<char> changed(n, 0);
   std::vector<RveSnapshot> snaps(n);
+  std::vector<RvePointInfo> infos(n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t k = 0; k < n; ++k) {
     if (!owned_[k]) continue;
     const int tid = omp_get_thread_num();
     dem::DemSystem& w = st.work[tid];
     w = st.conv[k];
-    RvePointInfo info;
     Mat2 sig;
     try {
       w.run(options_.solve.min_deform_steps);  // its own motion, at the fixed cell
-      sig = solve(w, Mat2::Zero(), info, st.scratch[tid], st.conv_snap[k].broken_bonds);
+      sig = solve(w, Mat2::Zero(), infos[k], st.scratch[tid], st.conv_snap[k].broken_bonds);
     } catch (const std::exception&) {
       continue;  // a point that cannot even settle keeps its state (the run fails as before)
     }
     const fem::Vec4 s0 = states[k].stress;
     const Mat2 old{{s0[0], s0[2]}, {s0[2], s0[1]}};
-    if (!info.ok || (sig - old).norm() <= threshold * old.norm()) continue;
+    if (!infos[k].ok || (sig - old).norm() <= threshold * old.norm()) continue;
     take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), snaps[k]);
-    st.conv_info[k] = st.trial_info[k] = info;
     states[k].stress = voigt4(sig);
     changed[k] = 1;
   }
   std::vector<std::int64_t> out;
   for (std::int64_t k = 0; k < n; ++k)
     if (changed[k]) {
-      st.conv_snap[k] = snaps[k];
-      st.trial[k] = snaps[k];
-      st.conv[k] = build_rve(snaps[k], options_.model);
-      st.trial_valid[k] = 0;
-      st.step_tangent[k] = 0;
-      st.secant_valid[k] = 0;
+      restore(k, snaps[k], infos[k]);  // the settled state becomes the converged one
       ++st.solves[k];
       out.push_back(k);
     }

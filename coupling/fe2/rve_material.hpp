@@ -131,6 +131,9 @@ class RveMaterial final : public fem::Material {
     std::vector<Mat2> secant_dH, secant_stress;
     std::vector<Mat3> secant_D;
     std::vector<char> secant_valid;
+    // A new converged state: the memories of the last step (reused solve, perturbation
+    // and secant tangents) no longer apply.
+    void new_step(std::int64_t k) { trial_valid[k] = step_tangent[k] = secant_valid[k] = 0; }
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
     std::vector<std::int64_t> solves;  // per slot (summed in slot order)
