@@ -545,6 +545,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     out.series("rve_max_inertia", imax);
     out.series("rve_max_unbalanced", umax);
     out.series("rve_solves", static_cast<double>(mat->solves()));
+    out.series("rve_dem_steps", static_cast<double>(mat->dem_steps()));
   };
   auto checkpoint = [&](const std::string& name) {
     fe2::write_checkpoint((fs::path(opts.out_dir) / name).string(), solver, *mat, step);
@@ -589,9 +590,10 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
       ++step;
       record(r);
       if (opts.progress)
-        std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s, %lld RVE solves so far\n", label.c_str(),
-                     step, r.t, r.dt, r.iterations, r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "",
-                     static_cast<long long>(mat->solves()));
+        std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s, %lld RVE solves (%lld DEM steps) so far\n",
+                     label.c_str(), step, r.t, r.dt, r.iterations,
+                     r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "",
+                     static_cast<long long>(mat->solves()), static_cast<long long>(mat->dem_steps()));
       if (step % c.every == 0 || solver.finished()) write_outputs();
       if (c.checkpoint_every > 0 && step % c.checkpoint_every == 0) checkpoint("checkpoint_" + std::to_string(step) + ".h5");
       if (core::interrupted()) {

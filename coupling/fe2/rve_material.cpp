@@ -54,6 +54,7 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.conv_info.assign(np, RvePointInfo{});
   st.trial_info.assign(np, RvePointInfo{});
   st.solves.assign(np, 0);
+  st.dem_steps.assign(np, 0);
   st.trial_dH.assign(np, Mat2::Zero());
   st.trial_stress.assign(np, Mat2::Zero());
   st.trial_tangent.assign(np, Mat3::Zero());
@@ -157,6 +158,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
       return r;
     }
     ++st.solves[k];
+    st.dem_steps[k] += info.steps;
     take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
     st.trial_dH[k] = dH;
     st.trial_stress[k] = sig;
@@ -214,6 +216,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
         return r;
       }
       ++st.solves[k];
+      st.dem_steps[k] += pinfo.steps;
       info.tangent.col(c) = (voigt4(sp) - voigt4(sig)).head<3>() / options_.perturbation;
     }
     st.trial_tangent[k] = info.tangent;
@@ -251,6 +254,7 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
     try {
       w.run(options_.solve.min_deform_steps);  // its own motion, at the fixed cell
       sig = solve(w, Mat2::Zero(), infos[k], st.scratch[tid], st.conv_snap[k].broken_bonds);
+      st.dem_steps[k] += options_.solve.min_deform_steps + infos[k].steps;
     } catch (const std::exception&) {
       continue;  // a point that cannot even settle keeps its state (the run fails as before)
     }
@@ -269,6 +273,12 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
       out.push_back(k);
     }
   return out;
+}
+
+std::int64_t RveMaterial::dem_steps() const {
+  std::int64_t n = 0;
+  for (auto v : store_->dem_steps) n += v;
+  return n;
 }
 
 std::vector<std::pair<std::int64_t, RvePointInfo>> RveMaterial::failures() const {

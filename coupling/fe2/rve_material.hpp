@@ -110,6 +110,7 @@ class RveMaterial final : public fem::Material {
   std::vector<std::pair<std::int64_t, RvePointInfo>> failures() const;
   // Totals since attach (benchmark): RVE solves and DEM steps.
   std::int64_t solves() const;
+  std::int64_t dem_steps() const;
 
   // The stand-alone solve of one RVE (what update() does for one Gauss point): from
   // `state` (a built RVE), increment dH; fills info and returns the stress.
@@ -136,7 +137,8 @@ class RveMaterial final : public fem::Material {
     void new_step(std::int64_t k) { trial_valid[k] = step_tangent[k] = secant_valid[k] = 0; }
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
-    std::vector<std::int64_t> solves;  // per slot (summed in slot order)
+    std::vector<std::int64_t> solves;     // per slot (summed in slot order)
+    std::vector<std::int64_t> dem_steps;  // per slot: DEM steps of its solves
   };
   RveSnapshot initial_;
   RveMaterialOptions options_;
