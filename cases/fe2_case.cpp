@@ -183,6 +183,19 @@ void read_rve(Section& root, Fe2Spec& c) {
                                 "relative stress change that makes a settled RVE the converged one");
     d.finish();
   }
+  {
+    Section d = r.child("shortcut", false,
+                        "linear shortcut of nearly elastic RVEs (network tangent only, RveMaterialOptions): later "
+                        "iterates of a step predicted from the network operator, the converged state solved for real");
+    c.rve.shortcut_tolerance = d.real("tolerance", 0, Range::closed(0, 0.1), "",
+                                      "largest |sigma - sigma_c - D_c eps| / |sigma_c| of a solve called linear (0: off)");
+    c.rve.shortcut_reach = d.real("reach", 1.5, Range::closed(0, 10), "",
+                                  "predictions for strain increments up to this multiple of the checked one");
+    d.finish();
+    if (c.rve.shortcut_tolerance > 0 && c.rve.tangent != fe2::TangentKind::Network)
+      throw InputError(r.file() + ": " + r.key_path("shortcut") + ": the linear shortcut needs \"tangent\": \"network\" (the prediction "
+                       "is the network operator's)");
+  }
   c.rve.density = r.real("macro_density", 2000, Range::positive(), "kg/m^3", "macro density (reported only)");
   {
     Section d = r.child("dem_reference", false,
@@ -518,6 +531,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     rh5.flush();
   };
   int settles = 0;  // settle events so far (rve.settle)
+  double shortcut_error = 0;  // largest deviation of a commit from its prediction, last step
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", solver.time());
     out.series("settle_events", settles);
@@ -546,6 +560,8 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     out.series("rve_max_unbalanced", umax);
     out.series("rve_solves", static_cast<double>(mat->solves()));
     out.series("rve_dem_steps", static_cast<double>(mat->dem_steps()));
+    out.series("rve_predictions", static_cast<double>(mat->predictions()));
+    out.series("rve_shortcut_error", shortcut_error);
   };
   auto checkpoint = [&](const std::string& name) {
     fe2::write_checkpoint((fs::path(opts.out_dir) / name).string(), solver, *mat, step);
@@ -588,6 +604,14 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
         continue;
       }
       ++step;
+      shortcut_error = mat->take_shortcut_error();
+      if (shortcut_error > 10 * c.rve.shortcut_tolerance && c.rve.shortcut_tolerance > 0) {
+        std::ostringstream m;
+        m << "t=" << core::fmt(solver.time()) << ": warning: a predicted RVE's real solve differs from the prediction by "
+          << core::fmt(shortcut_error) << " of its stress (rve.shortcut.tolerance " << core::fmt(c.rve.shortcut_tolerance)
+          << "); the difference is out of balance until the next step";
+        log(m.str());
+      }
       record(r);
       if (opts.progress)
         std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s, %lld RVE solves (%lld DEM steps) so far\n",

@@ -44,6 +44,7 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
   for (const auto& m : model.materials()) {
     lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
     tangent_on_demand_ = tangent_on_demand_ || m->tangent_on_demand();
+    expensive_ = expensive_ || m->expensive_update();
   }
 }
 
@@ -155,11 +156,11 @@ NewtonStepReport NewtonSolver::step() {
     const double dt = std::min(dt_, opt_.t_end - t_);
     if (try_step(dt, rep)) {
       const FeModel& m = *model_;
-      for (int e = 0; e < m.n_elements(); ++e)
-        for (int g = 0; g < m.ngp(); ++g) {
-          const std::size_t k = static_cast<std::size_t>(e) * m.ngp() + g;
-          m.material(e).commit(trial_[k], conv_[k]);
-        }
+      // A commit touches only its own point; an expensive material's commit may solve
+      // (FE²: an RVE rebuilt, or solved at the final increment): in parallel.
+      const int np = m.n_elements() * m.ngp();
+#pragma omp parallel for schedule(dynamic, 1) if (expensive_)
+      for (int k = 0; k < np; ++k) m.material(k / m.ngp()).commit(trial_[k], conv_[k]);
       for (int d = 0; d < m.n_dofs(); ++d) du_prev_[d] = u_trial_[d] - u_[d];
       dt_prev_ = dt;
       u_ = u_trial_;

@@ -101,6 +101,7 @@ class NewtonSolver {
   std::unique_ptr<LinearSolver> lin_;
   double t_asm_ = 0, t_solve_ = 0;
   bool tangent_on_demand_ = false;  // some material's tangent is asked for only when iterating
+  bool expensive_ = false;          // some material's update is expensive (commit in parallel)
 };
 
 }  // namespace fdem::fem

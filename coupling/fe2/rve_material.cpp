@@ -2,6 +2,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "core/error.hpp"
 #include "coupling/fe2/rve_tangent.hpp"
 
@@ -29,18 +32,22 @@ RveMaterial::RveMaterial(RveSnapshot initial, RveMaterialOptions options)
   RveScratch sc;
   initial_info_.unbalanced = unbalanced_ratio(s, sc);
   initial_bonds_ = s.bonded_count();
-  if (options_.tangent == TangentKind::Perturbation) {
-    // First perturbation tangent from the initial state (the base is the stress after one
-    // DEM step from the snapshot, the state's stress of every Gauss point at t = 0).
+  if (options_.tangent == TangentKind::Perturbation || options_.shortcut_tolerance > 0) {
+    // Perturbation tangent of the initial state (the base is the stress after one DEM
+    // step from the snapshot, the state's stress of every Gauss point at t = 0): the first
+    // tangent of a perturbation material, the S of the linear shortcut.
     dem::DemSystem w;
+    Mat3 S;
     for (int c = 0; c < 3; ++c) {
       Mat2 E = Mat2::Zero();
       if (c == 0) E(0, 0) = 1; else if (c == 1) E(1, 1) = 1; else E(0, 1) = E(1, 0) = 0.5;
       w = build_rve(initial_, options_.model);
       auto rep = solve_increment(w, options_.perturbation * E, options_.solve, sc);
       const fem::Vec4 ds = (voigt4(rep.stress) - voigt4(initial_stress_)) / options_.perturbation;
-      initial_info_.tangent.col(c) = ds.head<3>();
+      S.col(c) = ds.head<3>();
     }
+    if (options_.tangent == TangentKind::Perturbation) initial_info_.tangent = S;
+    linear_stiffness_ = S;
   }
 }
 
@@ -64,6 +71,12 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.secant_stress.assign(np, Mat2::Zero());
   st.secant_D.assign(np, Mat3::Zero());
   st.secant_valid.assign(np, 0);
+  st.linear.assign(np, 0);
+  st.pending.assign(np, 0);
+  st.linear_reach.assign(np, 0.0);
+  st.shortcut_error.assign(np, 0.0);
+  st.pending_dH.assign(np, Mat2::Zero());
+  st.predictions.assign(np, 0);
   const fem::Vec4 s0 = voigt4(initial_stress_);
   for (int e = 0; e < model.n_elements(); ++e) {
     if (&model.material(e) != this) continue;
@@ -119,6 +132,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     r.ok = false;
     return r;
   }
+  st.pending[k] = 0;
   if (dH.isZero(0.0)) {
     // The converged state is in equilibrium: the response is known without a solve.
     trial.regime = 0;
@@ -138,6 +152,23 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     info.ok = false;
     info.failure = "strain increment " + std::to_string(dH.cwiseAbs().maxCoeff()) + " above max_strain_increment";
     r.ok = false;
+    return r;
+  }
+  const Vec3 de_step = fem::strain_increment(dH);
+  const double eps_norm = Vec3(de_step[0], de_step[1], 2 * de_step[2]).norm();
+  if (st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
+    // Linear shortcut: the prediction; commit() solves it for real.
+    trial.stress = converged.stress;
+    trial.stress.head<3>() += linear_stiffness_ * Vec3(de_step[0], de_step[1], 2 * de_step[2]);
+    trial.strain.head<3>() += de_step;
+    trial.regime = 1;
+    info = st.conv_info[k];
+    st.trial_valid[k] = 0;
+    st.pending[k] = 1;
+    st.pending_dH[k] = dH;
+    ++st.predictions[k];
+    r.stress = trial.stress.head<3>();
+    r.tangent = 0.5 * (linear_stiffness_ + linear_stiffness_.transpose());
     return r;
   }
   // The Newton solver's second call of an iteration (same increment, now with the tangent):
@@ -163,6 +194,14 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     st.trial_dH[k] = dH;
     st.trial_stress[k] = sig;
     st.trial_valid[k] = 1;
+    if (options_.shortcut_tolerance > 0) {
+      // Was this solve linear? (the shortcut's S, no bond broken)
+      const Vec3 lin = converged.stress.head<3>() + linear_stiffness_ * Vec3(de_step[0], de_step[1], 2 * de_step[2]);
+      const double err = (voigt4(sig).head<3>() - lin).norm();
+      const double scale = converged.stress.head<3>().norm();
+      st.linear[k] = info.ok && w.broken_bonds() == 0 && err <= options_.shortcut_tolerance * scale;
+      st.linear_reach[k] = eps_norm;
+    }
     if (options_.tangent == TangentKind::Secant) {
       // Broyden's update from the previous solve of this step (or from the converged
       // state), skipped when the strain change is too small to rise above the RVE's
@@ -189,8 +228,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   }
   if (options_.tangent == TangentKind::Secant) info.tangent = st.secant_D[k];
   trial.stress = voigt4(sig);
-  const Vec3 de = fem::strain_increment(dH);
-  trial.strain.head<3>() += de;
+  trial.strain.head<3>() += de_step;
   trial.regime = 1;
   r.stress = trial.stress.head<3>();
   r.ok = info.ok;
@@ -228,9 +266,43 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
 
 void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& converged) const {
   const std::int64_t k = trial.slot;
-  converged = trial;
-  if (!has(k) || trial.regime != 1) return;
   Store& st = *store_;
+  if (has(k) && trial.regime == 1 && st.pending[k]) {
+    // A predicted point: its real solve at the step's final increment becomes the state.
+    dem::DemSystem& w = st.work[omp_get_thread_num()];
+    RvePointInfo& info = st.trial_info[k];
+    w = st.conv[k];
+    Mat2 sig = Mat2::Zero();
+    bool blew_up = false;
+    try {
+      sig = solve(w, st.pending_dH[k], info, st.scratch[omp_get_thread_num()], st.conv_snap[k].broken_bonds);
+    } catch (const std::exception& e) {
+      blew_up = true;
+      info = st.conv_info[k];
+      info.failure = std::string("shortcut commit solve: ") + e.what();
+    }
+    ++st.solves[k];
+    st.dem_steps[k] += info.steps;
+    st.pending[k] = 0;
+    // The deviation from the prediction is out of balance in the FE equilibrium until the
+    // next step's iterations remove it: reported (series rve_shortcut_error); a solve that
+    // did not reach equilibrium, or blew up, counts as an infinite deviation.
+    const fem::Vec4 real = voigt4(sig);
+    const double scale = std::max(trial.stress.head<3>().norm(), 1e-300);
+    const double dev = info.ok && !blew_up ? (real - trial.stress).head<3>().norm() / scale
+                                           : std::numeric_limits<double>::infinity();
+    st.shortcut_error[k] = std::max(st.shortcut_error[k], dev);
+    if (blew_up) {  // the point stays at its last converged state
+      st.new_step(k);
+      return;
+    }
+    take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
+    converged = trial;
+    converged.stress = real;
+  } else {
+    converged = trial;
+  }
+  if (!has(k) || trial.regime != 1) return;
   st.conv_snap[k] = st.trial[k];
   st.conv[k] = build_rve(st.conv_snap[k], options_.model);
   st.conv_info[k] = st.trial_info[k];
@@ -273,6 +345,21 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
       out.push_back(k);
     }
   return out;
+}
+
+std::int64_t RveMaterial::predictions() const {
+  std::int64_t n = 0;
+  for (auto v : store_->predictions) n += v;
+  return n;
+}
+
+double RveMaterial::take_shortcut_error() {
+  double e = 0;
+  for (auto& v : store_->shortcut_error) {
+    e = std::max(e, v);
+    v = 0;
+  }
+  return e;
 }
 
 std::int64_t RveMaterial::dem_steps() const {

@@ -47,6 +47,19 @@ struct RveMaterialOptions {
   bool tangent_every_iteration = true;
   double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
   double max_strain_increment = 0.02;  // larger |dH_ij| in one solve: refused (wild iterate)
+  // Linear shortcut (network tangent only; 0: off). S is the relaxed elastic stiffness of
+  // the prepared RVE (three perturbation solves, once: every point starts from it; the
+  // network operator is the affine one, too stiff for a disordered packing). A point whose
+  // solve of the step answered like S,
+  //   |sigma - sigma_c - S eps| <= shortcut_tolerance |sigma_c|   and no bond broke,
+  // gets the later iterates of the step predicted, sigma = sigma_c + S eps (tangent: S
+  // symmetrized), as long as |eps| <= shortcut_reach |eps of that solve| (the range where
+  // linearity was seen). The converged state is always a real solve: commit() solves the
+  // predicted points at the step's final increment. Why: far from a band most RVEs of the
+  // hollow cylinder stay elastic, yet each was re-solved at every Newton iteration the
+  // band points needed.
+  double shortcut_tolerance = 0;
+  double shortcut_reach = 1.5;
 };
 
 // Per-Gauss-point internal variables (output, failure report).
@@ -111,6 +124,10 @@ class RveMaterial final : public fem::Material {
   // Totals since attach (benchmark): RVE solves and DEM steps.
   std::int64_t solves() const;
   std::int64_t dem_steps() const;
+  // Linear shortcut: predicted updates since attach, and the largest deviation of a
+  // commit's real solve from the prediction, relative to |sigma_c|, since the last call.
+  std::int64_t predictions() const;
+  double take_shortcut_error();
 
   // The stand-alone solve of one RVE (what update() does for one Gauss point): from
   // `state` (a built RVE), increment dH; fills info and returns the stress.
@@ -134,7 +151,13 @@ class RveMaterial final : public fem::Material {
     std::vector<char> secant_valid;
     // A new converged state: the memories of the last step (reused solve, perturbation
     // and secant tangents) no longer apply.
-    void new_step(std::int64_t k) { trial_valid[k] = step_tangent[k] = secant_valid[k] = 0; }
+    void new_step(std::int64_t k) { trial_valid[k] = step_tangent[k] = secant_valid[k] = linear[k] = pending[k] = 0; }
+    // Linear shortcut: linear[k] the step's solve was linear (up to strain norm
+    // linear_reach[k]); pending[k] the last update was a prediction at pending_dH[k].
+    std::vector<char> linear, pending;
+    std::vector<double> linear_reach, shortcut_error;
+    std::vector<Mat2> pending_dH;
+    std::vector<std::int64_t> predictions;
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
     std::vector<std::int64_t> solves;     // per slot (summed in slot order)
@@ -144,6 +167,7 @@ class RveMaterial final : public fem::Material {
   RveMaterialOptions options_;
   RvePointInfo initial_info_;
   Mat2 initial_stress_ = Mat2::Zero();
+  Mat3 linear_stiffness_ = Mat3::Zero();  // S of the linear shortcut (relaxed, prepared RVE)
   std::int64_t initial_bonds_ = 0;
   std::vector<char> owned_;
   std::unique_ptr<Store> store_;  // mutable through the pointer: update() is const

@@ -173,6 +173,59 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
   for (std::size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i], d[i]) << "2 threads differ at entry " << i;
 }
 
+TEST(Fe2Runs, LinearShortcutKeepsTheEquilibriumWithFewerSolvesAndRestartsBitForBit) {
+  // Bonded RVEs, a nearly elastic path with a tight Newton tolerance (several iterations
+  // per step): with rve.shortcut the later iterates of a linear point are predicted from
+  // its network operator and only the first and the converged iterate are solved. Same
+  // equilibrium to the shortcut's tolerance; the converged states are real solves, and
+  // the predictions' deviation from them is reported and below the tolerance.
+  auto j = small_case();
+  j["static"]["max_iterations"] = 60;
+  ASSERT_EQ(run(j, "shortcut_off", 1), 0);
+  j["rve"]["shortcut"] = core::Json::parse(R"({"tolerance": 1e-4})");
+  ASSERT_EQ(run(j, "shortcut_on", 1), 0);
+  auto last = [](const std::string& name, const std::string& series) {
+    core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
+    return f.read_doubles("/series/" + series).back();
+  };
+  const double solves_off = last("shortcut_off", "rve_solves"), solves_on = last("shortcut_on", "rve_solves");
+  std::printf("4 steps, 8 RVEs: %.0f solves without the shortcut, %.0f with it (%.0f predictions)\n", solves_off,
+              solves_on, last("shortcut_on", "rve_predictions"));
+  EXPECT_GT(last("shortcut_on", "rve_predictions"), 0.0);
+  EXPECT_LT(solves_on, 0.8 * solves_off);
+  {
+    core::H5File f(kDir + "/shortcut_on/run.h5", core::H5File::Mode::Read);
+    for (double e : f.read_doubles("/series/rve_shortcut_error")) EXPECT_LE(e, 1e-4 * 10);
+  }
+  const auto a = last_fields("shortcut_off"), b = last_fields("shortcut_on");
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t n_u = 2 * 13;  // the displacements of the 13 nodes come first
+  double umax = 0, du = 0, smax = 0, ds = 0;
+  for (std::size_t i = 0; i < n_u; ++i) {
+    umax = std::max(umax, std::abs(a[i]));
+    du = std::max(du, std::abs(a[i] - b[i]));
+  }
+  for (std::size_t i = n_u; i < a.size(); ++i) {
+    smax = std::max(smax, std::abs(a[i]));
+    ds = std::max(ds, std::abs(a[i] - b[i]));
+  }
+  std::printf("shortcut against full solves: displacement %.2e, stress %.2e (relative to the largest)\n", du / umax,
+              ds / smax);
+  EXPECT_LT(du, 1e-3 * umax);
+  EXPECT_LT(ds, 1e-3 * smax);
+  // Per-Gauss-point memories reset at each commit: a restart and 2 threads give the same bits.
+  share_prepared_rve("shortcut_on", "shortcut_restart");
+  ASSERT_EQ(run(j, "shortcut_restart", 1, kDir + "/shortcut_on/checkpoint_2.h5"), 0);
+  ASSERT_EQ(run(j, "shortcut_2threads", 2), 0);
+  const auto c = last_fields("shortcut_restart"), d = last_fields("shortcut_2threads");
+  ASSERT_EQ(b.size(), c.size());
+  ASSERT_EQ(b.size(), d.size());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    EXPECT_EQ(b[i], c[i]) << "restart differs at entry " << i;
+    EXPECT_EQ(b[i], d[i]) << "2 threads differ at entry " << i;
+  }
+}
+
 TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
   // One element, one tiny step; the references (continuous and incremental) of 0.3 %.
   auto j = small_case();
