@@ -185,16 +185,13 @@ void read_rve(Section& root, Fe2Spec& c) {
   }
   {
     Section d = r.child("shortcut", false,
-                        "linear shortcut of nearly elastic RVEs (network tangent only, RveMaterialOptions): later "
-                        "iterates of a step predicted from the network operator, the converged state solved for real");
+                        "linear shortcut of nearly elastic RVEs (RveMaterialOptions): later iterates of a step "
+                        "predicted from the prepared RVE's relaxed stiffness, the converged state solved for real");
     c.rve.shortcut_tolerance = d.real("tolerance", 0, Range::closed(0, 0.1), "",
-                                      "largest |sigma - sigma_c - D_c eps| / |sigma_c| of a solve called linear (0: off)");
+                                      "largest |sigma - sigma_c - S eps| / |sigma_c| of a solve called linear (0: off)");
     c.rve.shortcut_reach = d.real("reach", 1.5, Range::closed(0, 10), "",
                                   "predictions for strain increments up to this multiple of the checked one");
     d.finish();
-    if (c.rve.shortcut_tolerance > 0 && c.rve.tangent != fe2::TangentKind::Network)
-      throw InputError(r.file() + ": " + r.key_path("shortcut") + ": the linear shortcut needs \"tangent\": \"network\" (the prediction "
-                       "is the network operator's)");
   }
   c.rve.density = r.real("macro_density", 2000, Range::positive(), "kg/m^3", "macro density (reported only)");
   {

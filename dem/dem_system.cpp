@@ -21,21 +21,21 @@ constexpr int kMinParallelBlocks = 8;
 
 int n_blocks(std::size_t n) { return static_cast<int>((n + kBlock - 1) / kBlock); }
 
-// body(b) for the blocks b = 0..nb-1, in parallel when there are enough blocks and no
-// parallel region is active. Why not `#pragma omp parallel for if (...)`: a false `if`
-// still enters libgomp, and inside an active region (an RVE solved by one thread of the
-// FE² Gauss-point loop) every such call builds a nested team: measured, 660,000 futex
-// system calls and 17 % of an RVE solve's time. Each block writes only its own slots, so
-// the serial and the parallel loop give the same bits.
-template <class Body>
-inline void for_blocks(int nb, Body&& body) {
-  if (nb >= kMinParallelBlocks && !omp_in_parallel()) {
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < nb; ++b) body(b);
-  } else {
-    for (int b = 0; b < nb; ++b) body(b);
+// The block loop `for (int b = 0; b < nb; ++b) BODY`, in parallel when there are enough
+// blocks and no parallel region is active. Why not `#pragma omp parallel for if (...)`: a
+// false `if` still enters libgomp, and inside an active region (an RVE solved by one
+// thread of the FE² Gauss-point loop) every such call builds a nested team: measured,
+// 660,000 futex system calls and 17 % of an RVE solve's time. Why a macro and not a
+// function taking a lambda: the lambda-wrapped bodies ran 8-10 % slower on the 10,000-disk
+// benchmark (measured; the loop below is the code the pragma had before). Each block
+// writes only its own slots, so both loops give the same bits.
+#define FDEM_BLOCK_LOOP(nb, ...)                        \
+  if ((nb) >= kMinParallelBlocks && !omp_in_parallel()) { \
+    _Pragma("omp parallel for schedule(static)")        \
+    for (int b = 0; b < (nb); ++b) __VA_ARGS__          \
+  } else {                                              \
+    for (int b = 0; b < (nb); ++b) __VA_ARGS__          \
   }
-}
 
 // Closest point of wall w to (x, y): returns the squared distance and the vector d from the
 // wall point to the centre.
@@ -285,7 +285,7 @@ void DemSystem::pair_forces() {
   const bool has_rolling = law.p.kr > 0;
   double* part = partial_.data();
 
-  for_blocks(nb, [&](int b) {
+  FDEM_BLOCK_LOOP(nb, {
     double acc[kPairStride] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
     for (int i = b * kBlock; i < i_end; ++i) {
@@ -375,7 +375,7 @@ void DemSystem::pair_forces() {
       own_t[i] = st_i;
     }
     for (int k = 0; k < kPairStride; ++k) part[b * kPairStride + k] = acc[k];
-  });
+  })
   // Fixed-order sums over blocks.
   double tot[kPairStride] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   for (int b = 0; b < nb; ++b)
@@ -442,7 +442,7 @@ void DemSystem::gather_and_kick(bool kick) {
   double* __restrict py = p.y.data();
   double* __restrict th = p.theta.data();
 
-  for_blocks(nb, [&](int b) {
+  FDEM_BLOCK_LOOP(nb, {
     double* acc = part + b * stride;
     for (std::size_t k = 0; k < stride; ++k) acc[k] = 0.0;
     DriftSums ds;
@@ -550,7 +550,7 @@ void DemSystem::gather_and_kick(bool kick) {
       acc[3 * nw + 1] = ds.wg;
       acc[3 * nw + 2] = ds.maxu2;
     }
-  });
+  })
   auto& old = wall_force_old_;
   old.resize(nw);
   for (std::size_t iw = 0; iw < nw; ++iw) {
@@ -639,14 +639,14 @@ void DemSystem::advance(std::int64_t nsteps) {
       const double* __restrict im = p.inv_m.data();
       const double* __restrict iI = p.inv_I.data();
       const double* __restrict m = p.m.data();
-      for_blocks(nb, [&](int b) {
+      FDEM_BLOCK_LOOP(nb, {
         DriftSums ds;
         const int i_end = std::min<int>((b + 1) * kBlock, static_cast<int>(n));
         for (int i = b * kBlock; i < i_end; ++i)
           drift_one(i, hdt, step_dt, L, affine, gx, gy, x, y, vx, vy, th, w, fx, fy, tq, im, iI, m, ds);
         part[2 * b] = ds.wg;
         part[2 * b + 1] = ds.maxu2;
-      });
+      })
       for (int b = 0; b < nb; ++b) {
         sums.wg += part[2 * b];
         sums.maxu2 = std::max(sums.maxu2, part[2 * b + 1]);
