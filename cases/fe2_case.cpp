@@ -528,7 +528,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     rh5.flush();
   };
   int settles = 0;  // settle events so far (rve.settle)
-  double shortcut_error = 0;  // largest deviation of a commit from its prediction, last step
+  double shortcut_error = 0;  // largest deviation of a confirmed prediction, last step
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", solver.time());
     out.series("settle_events", settles);
@@ -602,13 +602,6 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
       }
       ++step;
       shortcut_error = mat->take_shortcut_error();
-      if (shortcut_error > 10 * c.rve.shortcut_tolerance && c.rve.shortcut_tolerance > 0) {
-        std::ostringstream m;
-        m << "t=" << core::fmt(solver.time()) << ": warning: a predicted RVE's real solve differs from the prediction by "
-          << core::fmt(shortcut_error) << " of its stress (rve.shortcut.tolerance " << core::fmt(c.rve.shortcut_tolerance)
-          << "); the difference is out of balance until the next step";
-        log(m.str());
-      }
       record(r);
       if (opts.progress)
         std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s, %lld RVE solves (%lld DEM steps) so far\n",

@@ -61,6 +61,13 @@ class Material {
   // convergence, and only when it has to iterate calls update() again with the same dH and
   // want_tangent; such a material must answer that second call without redoing the stress.
   virtual bool tangent_on_demand() const { return false; }
+  // A material that may answer update() with a prediction instead of its full computation
+  // (the FE² linear shortcut). The Newton solver accepts an iterate only after confirming
+  // it: predicted() says whether some point's last update was a prediction; with
+  // set_exact(true) every update is computed for real (a point already computed at the same
+  // increment may reuse it); then the residual is checked again.
+  virtual bool predicted() const { return false; }
+  virtual void set_exact(bool) const {}
   virtual double density() const = 0;
   // Largest elastic wave modulus rho c^2 (P-wave), for the stable step.
   virtual double wave_modulus() const = 0;

@@ -95,36 +95,62 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
     }
   }
   double corr_rel = 1;
-  for (int it = 1; it <= opt_.max_iterations; ++it) {
-    const auto t0 = Clock::now();
-    for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
-    // With a tangent on demand the residual is checked first: a converged iterate needs none.
+  // Internal force and residual of the iterate (R on the free dofs); false: some material
+  // point failed or the residual is not finite.
+  double rn = 0, res_rel = 0;
+  auto residual = [&](bool with_tangent) {
     const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_,
-                                           tangent_on_demand_ ? std::span<Mat3>{} : std::span<Mat3>(tangents_));
+                                           with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
     if (failed) {
       if (log) log("t=" + std::to_string(t_new) + ": " + std::to_string(failed) + " material points failed; cutting the step");
       return false;
     }
-    double rn = 0, fe = 0, fi = 0;
+    double r2 = 0, fe = 0, fi = 0;
     for (int d = 0; d < nd; ++d) {
       fi += fint_[d] * fint_[d];
       if (fidx[d] >= 0) {
         const double r = fext_[d] - fint_[d];
         R[fidx[d]] = r;
-        rn += r * r;
+        r2 += r * r;
         fe += fext_[d] * fext_[d];
       }
     }
-    rn = std::sqrt(rn);
-    if (!std::isfinite(rn)) return false;
-    const double ref = std::max({std::sqrt(fe), std::sqrt(fi), 1e-300});
-    const double res_rel = rn / ref;
+    rn = std::sqrt(r2);
+    res_rel = rn / std::max({std::sqrt(fe), std::sqrt(fi), 1e-300});
+    return std::isfinite(rn);
+  };
+  auto predicted = [&] {
+    for (const auto& mat : m.materials())
+      if (mat->predicted()) return true;
+    return false;
+  };
+  auto set_exact = [&](bool on) {
+    for (const auto& mat : m.materials()) mat->set_exact(on);
+  };
+  for (int it = 1; it <= opt_.max_iterations; ++it) {
+    const auto t0 = Clock::now();
+    for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
+    // With a tangent on demand the residual is checked first: a converged iterate needs none.
+    if (!residual(!tangent_on_demand_)) return false;
     if (log) {
       std::ostringstream s;
       s << "t=" << t_new << " it=" << it << " |R|/ref=" << res_rel << " |du|/|u_step|=" << corr_rel;
       log(s.str());
     }
-    if ((res_rel <= opt_.tol_residual || rn == 0) && corr_rel <= opt_.tol_displacement) {
+    auto converged = [&] { return (res_rel <= opt_.tol_residual || rn == 0) && corr_rel <= opt_.tol_displacement; };
+    if (converged() && predicted()) {
+      // Confirmation: the same iterate with every point computed for real.
+      set_exact(true);
+      const bool ok = residual(!tangent_on_demand_);
+      set_exact(false);
+      if (!ok) return false;
+      if (log) {
+        std::ostringstream s;
+        s << "t=" << t_new << " it=" << it << " confirmed without predictions: |R|/ref=" << res_rel;
+        log(s.str());
+      }
+    }
+    if (converged()) {
       rep.iterations = it;
       rep.residual = res_rel;
       rep.correction = corr_rel;

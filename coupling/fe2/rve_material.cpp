@@ -132,6 +132,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     r.ok = false;
     return r;
   }
+  const bool was_predicted = st.pending[k];
   st.pending[k] = 0;
   if (dH.isZero(0.0)) {
     // The converged state is in equilibrium: the response is known without a solve.
@@ -156,10 +157,11 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   }
   const Vec3 de_step = fem::strain_increment(dH);
   const double eps_norm = Vec3(de_step[0], de_step[1], 2 * de_step[2]).norm();
-  if (st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
+  const Vec3 lin_eps(de_step[0], de_step[1], 2 * de_step[2]);
+  if (!st.exact && st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
     // Linear shortcut: the prediction; commit() solves it for real.
     trial.stress = converged.stress;
-    trial.stress.head<3>() += linear_stiffness_ * Vec3(de_step[0], de_step[1], 2 * de_step[2]);
+    trial.stress.head<3>() += linear_stiffness_ * lin_eps;
     trial.strain.head<3>() += de_step;
     trial.regime = 1;
     info = st.conv_info[k];
@@ -173,7 +175,8 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   }
   // The Newton solver's second call of an iteration (same increment, now with the tangent):
   // the stress and the trial snapshot of the first call stand.
-  const bool reuse = want_tangent && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
+  // So is a confirmation (exact) call for a point solved at this increment already.
+  const bool reuse = (want_tangent || st.exact) && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
   Mat2 sig;
   if (reuse) {
     sig = st.trial_stress[k];
@@ -196,8 +199,10 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
     st.trial_valid[k] = 1;
     if (options_.shortcut_tolerance > 0) {
       // Was this solve linear? (the shortcut's S, no bond broken)
-      const Vec3 lin = converged.stress.head<3>() + linear_stiffness_ * Vec3(de_step[0], de_step[1], 2 * de_step[2]);
+      const Vec3 lin = converged.stress.head<3>() + linear_stiffness_ * lin_eps;
       const double err = (voigt4(sig).head<3>() - lin).norm();
+      if (was_predicted)  // a confirmation: how far the prediction was
+        st.shortcut_error[k] = std::max(st.shortcut_error[k], err / std::max(lin.norm(), 1e-300));
       const double scale = converged.stress.head<3>().norm();
       st.linear[k] = info.ok && w.broken_bonds() == 0 && err <= options_.shortcut_tolerance * scale;
       st.linear_reach[k] = eps_norm;
@@ -268,7 +273,8 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
   const std::int64_t k = trial.slot;
   Store& st = *store_;
   if (has(k) && trial.regime == 1 && st.pending[k]) {
-    // A predicted point: its real solve at the step's final increment becomes the state.
+    // A predicted point (not under NewtonSolver, which confirms every prediction before it
+    // accepts an iterate; another driver may commit one): its real solve becomes the state.
     dem::DemSystem& w = st.work[omp_get_thread_num()];
     RvePointInfo& info = st.trial_info[k];
     w = st.conv[k];
@@ -345,6 +351,12 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
       out.push_back(k);
     }
   return out;
+}
+
+bool RveMaterial::predicted() const {
+  for (auto v : store_->pending)
+    if (v) return true;
+  return false;
 }
 
 std::int64_t RveMaterial::predictions() const {

@@ -54,10 +54,10 @@ struct RveMaterialOptions {
   //   |sigma - sigma_c - S eps| <= shortcut_tolerance |sigma_c|   and no bond broke,
   // gets the later iterates of the step predicted, sigma = sigma_c + S eps (tangent: S
   // symmetrized), as long as |eps| <= shortcut_reach |eps of that solve| (the range where
-  // linearity was seen). The converged state is always a real solve: commit() solves the
-  // predicted points at the step's final increment. Why: far from a band most RVEs of the
-  // hollow cylinder stay elastic, yet each was re-solved at every Newton iteration the
-  // band points needed.
+  // linearity was seen). The converged state is always a real solve: the Newton solver
+  // confirms a converged iterate with exact updates (Material::set_exact) before accepting
+  // it. Why: far from a band most RVEs of the hollow cylinder stay elastic, yet each was
+  // re-solved at every Newton iteration the band points needed.
   double shortcut_tolerance = 0;
   double shortcut_reach = 1.5;
 };
@@ -87,6 +87,8 @@ class RveMaterial final : public fem::Material {
   bool symmetric_tangent() const override { return options_.tangent == TangentKind::Network; }
   bool expensive_update() const override { return true; }
   bool tangent_on_demand() const override { return options_.tangent == TangentKind::Perturbation; }
+  bool predicted() const override;
+  void set_exact(bool on) const override { store_->exact = on; }
   double density() const override { return options_.density; }
   double wave_modulus() const override { return initial_info_.tangent(0, 0); }
 
@@ -125,7 +127,7 @@ class RveMaterial final : public fem::Material {
   std::int64_t solves() const;
   std::int64_t dem_steps() const;
   // Linear shortcut: predicted updates since attach, and the largest deviation of a
-  // commit's real solve from the prediction, relative to |sigma_c|, since the last call.
+  // confirming real solve from its prediction (relative to the stress) since the last call.
   std::int64_t predictions() const;
   double take_shortcut_error();
 
@@ -158,6 +160,7 @@ class RveMaterial final : public fem::Material {
     std::vector<double> linear_reach, shortcut_error;
     std::vector<Mat2> pending_dH;
     std::vector<std::int64_t> predictions;
+    bool exact = false;  // no predictions (set_exact)
     std::vector<dem::DemSystem> work;  // one per thread
     std::vector<RveScratch> scratch;   // one per thread
     std::vector<std::int64_t> solves;     // per slot (summed in slot order)

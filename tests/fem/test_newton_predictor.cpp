@@ -121,3 +121,67 @@ TEST(NewtonPredictor, RestoredSolverContinuesBitForBit) {
     for (std::size_t d = 0; d < u.size(); ++d) ASSERT_EQ(a.displacement()[d], b.displacement()[d]);
   }
 }
+
+namespace {
+// A material that predicts (Material::predicted): until the first confirmation of a step,
+// its updates answer with a deliberately wrong elastic prediction (80 % of the elastic
+// stiffness from the converged state); exact updates, and all after a confirmation until
+// the next commit, are the Mohr-Coulomb response.
+class WrongPredictor final : public Material {
+ public:
+  explicit WrongPredictor(std::shared_ptr<const Material> real) : real_(std::move(real)) {}
+  std::string name() const override { return "wrong predictor"; }
+  MaterialResponse update(const Mat2& dH, const MaterialState& converged, MaterialState& trial,
+                          bool want_tangent) const override {
+    if (exact_ || confirmed_) return real_->update(dH, converged, trial, want_tangent);
+    const Vec3 e = strain_increment(dH);
+    MaterialResponse r;
+    trial = converged;
+    r.tangent = 0.8 * real_->elastic_tangent();
+    trial.stress.head<3>() += r.tangent * Vec3(e[0], e[1], 2 * e[2]);
+    trial.strain.head<3>() += e;
+    r.stress = trial.stress.head<3>();
+    predicted_ = true;
+    return r;
+  }
+  void commit(const MaterialState& trial, MaterialState& converged) const override {
+    converged = trial;
+    predicted_ = confirmed_ = false;
+  }
+  bool predicted() const override { return predicted_; }
+  void set_exact(bool on) const override {
+    exact_ = on;
+    if (on) {
+      ++confirmations;
+      confirmed_ = true;
+      predicted_ = false;
+    }
+  }
+  Mat3 elastic_tangent() const override { return real_->elastic_tangent(); }
+  double density() const override { return real_->density(); }
+  double wave_modulus() const override { return real_->wave_modulus(); }
+  mutable int confirmations = 0;
+
+ private:
+  std::shared_ptr<const Material> real_;
+  mutable bool exact_ = false, confirmed_ = false, predicted_ = false;
+};
+}  // namespace
+
+TEST(NewtonPredictor, PredictionsAreConfirmedBeforeAStepIsAccepted) {
+  // The footing with a material whose first iterates are wrong predictions: every accepted
+  // step is the Mohr-Coulomb equilibrium all the same (the solver re-checks a converged
+  // iterate with exact updates and goes on iterating when they disagree).
+  Footing f, g;
+  auto wrong = std::make_shared<WrongPredictor>(f.model->materials()[0]);
+  g.model = std::make_unique<FeModel>(Mesh(f.model->mesh()), Integration::Reduced,
+                                      std::vector<std::shared_ptr<const Material>>{wrong});
+  NewtonSolver a(*f.model, f.loads, f.options(true)), b(*g.model, g.loads, g.options(true));
+  while (!a.finished()) {
+    a.step();
+    b.step();
+    ASSERT_DOUBLE_EQ(a.time(), b.time());
+    EXPECT_NEAR(f.load(b) / f.load(a), 1.0, 1e-7) << "t=" << a.time();
+  }
+  EXPECT_GE(wrong->confirmations, 10);  // at least one per step
+}

@@ -176,9 +176,9 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
 TEST(Fe2Runs, LinearShortcutKeepsTheEquilibriumWithFewerSolvesAndRestartsBitForBit) {
   // Bonded RVEs, a nearly elastic path with a tight Newton tolerance (several iterations
   // per step): with rve.shortcut the later iterates of a linear point are predicted from
-  // its network operator and only the first and the converged iterate are solved. Same
-  // equilibrium to the shortcut's tolerance; the converged states are real solves, and
-  // the predictions' deviation from them is reported and below the tolerance.
+  // the prepared RVE's relaxed stiffness and only the first iterate and the confirmation of
+  // the converged one are solved. Same equilibrium to the shortcut's tolerance; the
+  // accepted states are real solves, and the predictions' deviation from them is reported.
   auto j = small_case();
   j["static"]["max_iterations"] = 60;
   ASSERT_EQ(run(j, "shortcut_off", 1), 0);
