@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <limits>
 
 #include "core/error.hpp"
 #include "coupling/fe2/rve_tangent.hpp"
@@ -124,6 +123,11 @@ Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, R
 
 fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialState& converged,
                                           fem::MaterialState& trial, bool want_tangent) const {
+  return respond(dH, converged, trial, want_tangent, store_->exact);
+}
+
+fem::MaterialResponse RveMaterial::respond(const Mat2& dH, const fem::MaterialState& converged,
+                                           fem::MaterialState& trial, bool want_tangent, bool exact) const {
   fem::MaterialResponse r;
   const std::int64_t k = converged.slot;
   Store& st = *store_;
@@ -158,8 +162,8 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   const Vec3 de_step = fem::strain_increment(dH);
   const double eps_norm = Vec3(de_step[0], de_step[1], 2 * de_step[2]).norm();
   const Vec3 lin_eps(de_step[0], de_step[1], 2 * de_step[2]);
-  if (!st.exact && st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
-    // Linear shortcut: the prediction; commit() solves it for real.
+  if (!exact && st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
+    // Linear shortcut: the prediction (confirmed by an exact update before it is accepted).
     trial.stress = converged.stress;
     trial.stress.head<3>() += linear_stiffness_ * lin_eps;
     trial.strain.head<3>() += de_step;
@@ -176,7 +180,7 @@ fem::MaterialResponse RveMaterial::update(const Mat2& dH, const fem::MaterialSta
   // The Newton solver's second call of an iteration (same increment, now with the tangent):
   // the stress and the trial snapshot of the first call stand.
   // So is a confirmation (exact) call for a point solved at this increment already.
-  const bool reuse = (want_tangent || st.exact) && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
+  const bool reuse = (want_tangent || exact) && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
   Mat2 sig;
   if (reuse) {
     sig = st.trial_stress[k];
@@ -273,38 +277,11 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
   const std::int64_t k = trial.slot;
   Store& st = *store_;
   if (has(k) && trial.regime == 1 && st.pending[k]) {
-    // A predicted point (not under NewtonSolver, which confirms every prediction before it
-    // accepts an iterate; another driver may commit one): its real solve becomes the state.
-    dem::DemSystem& w = st.work[omp_get_thread_num()];
-    RvePointInfo& info = st.trial_info[k];
-    w = st.conv[k];
-    Mat2 sig = Mat2::Zero();
-    bool blew_up = false;
-    try {
-      sig = solve(w, st.pending_dH[k], info, st.scratch[omp_get_thread_num()], st.conv_snap[k].broken_bonds);
-    } catch (const std::exception& e) {
-      blew_up = true;
-      info = st.conv_info[k];
-      info.failure = std::string("shortcut commit solve: ") + e.what();
-    }
-    ++st.solves[k];
-    st.dem_steps[k] += info.steps;
-    st.pending[k] = 0;
-    // The deviation from the prediction is out of balance in the FE equilibrium until the
-    // next step's iterations remove it: reported (series rve_shortcut_error); a solve that
-    // did not reach equilibrium, or blew up, counts as an infinite deviation.
-    const fem::Vec4 real = voigt4(sig);
-    const double scale = std::max(trial.stress.head<3>().norm(), 1e-300);
-    const double dev = info.ok && !blew_up ? (real - trial.stress).head<3>().norm() / scale
-                                           : std::numeric_limits<double>::infinity();
-    st.shortcut_error[k] = std::max(st.shortcut_error[k], dev);
-    if (blew_up) {  // the point stays at its last converged state
-      st.new_step(k);
-      return;
-    }
-    take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
-    converged = trial;
-    converged.stress = real;
+    // A predicted point committed without a confirmation (NewtonSolver confirms before it
+    // accepts an iterate; another driver may not): its real solve becomes the state.
+    fem::MaterialState solved;
+    respond(st.pending_dH[k], converged, solved, false, true);
+    converged = solved;
   } else {
     converged = trial;
   }

@@ -137,6 +137,9 @@ class RveMaterial final : public fem::Material {
              std::int64_t broken_before) const;
 
  private:
+  // update() with the exact flag explicit (commit of an unconfirmed prediction).
+  fem::MaterialResponse respond(const Mat2& dH, const fem::MaterialState& converged, fem::MaterialState& trial,
+                                bool want_tangent, bool exact) const;
   struct Store {
     std::vector<dem::DemSystem> conv;
     std::vector<RveSnapshot> conv_snap, trial;

@@ -208,3 +208,42 @@ TEST(Fe2MixedIncrement, ExactAxialStrainHeldLateralStressAndEquilibrium) {
     q_prev = q;
   }
 }
+
+TEST(Fe2LinearShortcut, PredictsAfterALinearSolveAndAnUnconfirmedCommitSolvesForReal) {
+  omp_set_num_threads(1);
+  Mat2 dH;
+  dH << 3e-6, 1e-6, 0.0, -1e-5;
+  auto o = OnePoint::options(true, TangentKind::Network);
+  o.shortcut_tolerance = 0.05;  // loose: this small increment of the packing counts as linear
+  OnePoint p(o);
+  MaterialState t;
+  ASSERT_TRUE(p.mat->update(dH, p.states[0], t, true).ok);  // a real solve, found linear
+  EXPECT_EQ(p.mat->solves(), 1);
+  EXPECT_FALSE(p.mat->predicted());
+  const auto pr = p.mat->update(0.9 * dH, p.states[0], t, true);  // within reach: predicted
+  EXPECT_EQ(p.mat->solves(), 1);
+  EXPECT_TRUE(p.mat->predicted());
+  EXPECT_EQ(p.mat->predictions(), 1);
+  // The real response at 0.9 dH, from a fresh material (same converged state: same bits).
+  OnePoint q(o);
+  MaterialState tq;
+  q.mat->update(0.9 * dH, q.states[0], tq, true);
+  // A confirmation (exact) computes it for real...
+  p.mat->set_exact(true);
+  MaterialState te;
+  p.mat->update(0.9 * dH, p.states[0], te, true);
+  p.mat->set_exact(false);
+  EXPECT_EQ(p.mat->solves(), 2);
+  EXPECT_FALSE(p.mat->predicted());
+  EXPECT_EQ(te.stress, tq.stress);
+  const double dev = (pr.stress - tq.stress.head<3>()).norm() / pr.stress.norm();  // relative to the prediction
+  EXPECT_NEAR(p.mat->take_shortcut_error(), dev, 1e-12);
+  EXPECT_LT(dev, 0.05);
+  // ... and so does a commit of an unconfirmed prediction.
+  p.mat->update(0.9 * dH, p.states[0], t, true);
+  EXPECT_TRUE(p.mat->predicted());
+  MaterialState c = p.states[0];
+  p.mat->commit(t, c);
+  EXPECT_EQ(p.mat->solves(), 3);
+  EXPECT_EQ(c.stress, tq.stress);
+}
