@@ -280,7 +280,10 @@ void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& co
     // A predicted point committed without a confirmation (NewtonSolver confirms before it
     // accepts an iterate; another driver may not): its real solve becomes the state.
     fem::MaterialState solved;
-    respond(st.pending_dH[k], converged, solved, false, true);
+    if (!respond(st.pending_dH[k], converged, solved, false, true).ok) {
+      st.new_step(k);  // no real state to commit: the point keeps its converged one
+      return;
+    }
     converged = solved;
   } else {
     converged = trial;
