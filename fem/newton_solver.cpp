@@ -182,8 +182,8 @@ NewtonStepReport NewtonSolver::step() {
     const double dt = std::min(dt_, opt_.t_end - t_);
     if (try_step(dt, rep)) {
       const FeModel& m = *model_;
-      // A commit touches only its own point; an expensive material's commit may solve
-      // (FE²: an RVE rebuilt, or solved at the final increment): in parallel.
+      // A commit touches only its own point; an expensive material's commit is costly
+      // (FE²: an RVE rebuilt from its snapshot): in parallel.
       const int np = m.n_elements() * m.ngp();
 #pragma omp parallel for schedule(dynamic, 1) if (expensive_)
       for (int k = 0; k < np; ++k) m.material(k / m.ngp()).commit(trial_[k], conv_[k]);

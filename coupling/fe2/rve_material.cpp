@@ -10,6 +10,13 @@
 namespace fdem::fe2 {
 
 namespace {
+// Sum of a per-slot counter, in slot order.
+std::int64_t total(const std::vector<std::int64_t>& per_slot) {
+  std::int64_t n = 0;
+  for (auto v : per_slot) n += v;
+  return n;
+}
+
 // Coordination number 2 N_c / N over active contacts, from the per-pair forces.
 double coordination(const dem::DemSystem& s) {
   const auto& pl = s.pairs();
@@ -160,8 +167,8 @@ fem::MaterialResponse RveMaterial::respond(const Mat2& dH, const fem::MaterialSt
     return r;
   }
   const Vec3 de_step = fem::strain_increment(dH);
-  const double eps_norm = Vec3(de_step[0], de_step[1], 2 * de_step[2]).norm();
-  const Vec3 lin_eps(de_step[0], de_step[1], 2 * de_step[2]);
+  const Vec3 lin_eps(de_step[0], de_step[1], 2 * de_step[2]);  // engineering shear, S's convention
+  const double eps_norm = lin_eps.norm();
   if (!exact && st.linear[k] && eps_norm <= options_.shortcut_reach * st.linear_reach[k]) {
     // Linear shortcut: the prediction (confirmed by an exact update before it is accepted).
     trial.stress = converged.stress;
@@ -339,11 +346,7 @@ bool RveMaterial::predicted() const {
   return false;
 }
 
-std::int64_t RveMaterial::predictions() const {
-  std::int64_t n = 0;
-  for (auto v : store_->predictions) n += v;
-  return n;
-}
+std::int64_t RveMaterial::predictions() const { return total(store_->predictions); }
 
 double RveMaterial::take_shortcut_error() {
   double e = 0;
@@ -354,11 +357,7 @@ double RveMaterial::take_shortcut_error() {
   return e;
 }
 
-std::int64_t RveMaterial::dem_steps() const {
-  std::int64_t n = 0;
-  for (auto v : store_->dem_steps) n += v;
-  return n;
-}
+std::int64_t RveMaterial::dem_steps() const { return total(store_->dem_steps); }
 
 std::vector<std::pair<std::int64_t, RvePointInfo>> RveMaterial::failures() const {
   std::vector<std::pair<std::int64_t, RvePointInfo>> out;
@@ -367,10 +366,6 @@ std::vector<std::pair<std::int64_t, RvePointInfo>> RveMaterial::failures() const
   return out;
 }
 
-std::int64_t RveMaterial::solves() const {
-  std::int64_t n = 0;
-  for (auto v : store_->solves) n += v;
-  return n;
-}
+std::int64_t RveMaterial::solves() const { return total(store_->solves); }
 
 }  // namespace fdem::fe2

@@ -47,10 +47,10 @@ struct RveMaterialOptions {
   bool tangent_every_iteration = true;
   double density = 2000;       // macro density (kg/m^3; quasi-static: only reported)
   double max_strain_increment = 0.02;  // larger |dH_ij| in one solve: refused (wild iterate)
-  // Linear shortcut (0: off). S is the relaxed elastic stiffness of
-  // the prepared RVE (three perturbation solves, once: every point starts from it; the
-  // network operator is the affine one, too stiff for a disordered packing). A point whose
-  // solve of the step answered like S,
+  // Linear shortcut (0: off). S is the relaxed elastic stiffness of the prepared RVE
+  // (three perturbation solves, once: every point starts from it; the network operator is
+  // the affine one, too stiff for a disordered packing). A point whose solve of the step
+  // answered like S,
   //   |sigma - sigma_c - S eps| <= shortcut_tolerance |sigma_c|   and no bond broke,
   // gets the later iterates of the step predicted, sigma = sigma_c + S eps (tangent: S
   // symmetrized), as long as |eps| <= shortcut_reach |eps of that solve| (the range where

@@ -70,6 +70,12 @@ void share_prepared_rve(const std::string& from, const std::string& to) {
       fs::copy_file(e.path(), kDir + "/" + to + "/" + e.path().filename().string(), fs::copy_options::overwrite_existing);
 }
 
+// A series of a run's run.h5 (/series/<key>).
+std::vector<double> series(const std::string& name, const std::string& key) {
+  core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
+  return f.read_doubles("/series/" + key);
+}
+
 // Last output's displacement and Gauss-point stress.
 std::vector<double> last_fields(const std::string& name) {
   core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
@@ -143,9 +149,8 @@ TEST(Fe2Runs, SecantTangentConvergesInFewerIterationsAndRestartsBitForBit) {
   j["rve"]["tangent"] = "secant";
   ASSERT_EQ(run(j, "plastic_secant", 1), 0);
   auto iterations = [](const std::string& name) {
-    core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
     double n = 0;
-    for (double v : f.read_doubles("/series/iterations")) n += v;
+    for (double v : series(name, "iterations")) n += v;
     return n;
   };
   const double n_net = iterations("plastic_network"), n_sec = iterations("plastic_secant");
@@ -184,19 +189,13 @@ TEST(Fe2Runs, LinearShortcutKeepsTheEquilibriumWithFewerSolvesAndRestartsBitForB
   ASSERT_EQ(run(j, "shortcut_off", 1), 0);
   j["rve"]["shortcut"] = core::Json::parse(R"({"tolerance": 1e-4})");
   ASSERT_EQ(run(j, "shortcut_on", 1), 0);
-  auto last = [](const std::string& name, const std::string& series) {
-    core::H5File f(kDir + "/" + name + "/run.h5", core::H5File::Mode::Read);
-    return f.read_doubles("/series/" + series).back();
-  };
+  auto last = [](const std::string& name, const std::string& key) { return series(name, key).back(); };
   const double solves_off = last("shortcut_off", "rve_solves"), solves_on = last("shortcut_on", "rve_solves");
   std::printf("4 steps, 8 RVEs: %.0f solves without the shortcut, %.0f with it (%.0f predictions)\n", solves_off,
               solves_on, last("shortcut_on", "rve_predictions"));
   EXPECT_GT(last("shortcut_on", "rve_predictions"), 0.0);
   EXPECT_LT(solves_on, 0.8 * solves_off);
-  {
-    core::H5File f(kDir + "/shortcut_on/run.h5", core::H5File::Mode::Read);
-    for (double e : f.read_doubles("/series/rve_shortcut_error")) EXPECT_LE(e, 1e-4 * 10);
-  }
+  for (double e : series("shortcut_on", "rve_shortcut_error")) EXPECT_LE(e, 1e-4 * 10);
   const auto a = last_fields("shortcut_off"), b = last_fields("shortcut_on");
   ASSERT_EQ(a.size(), b.size());
   const std::size_t n_u = 2 * 13;  // the displacements of the 13 nodes come first
