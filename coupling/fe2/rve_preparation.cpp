@@ -42,12 +42,17 @@ std::int64_t servo_until(dem::DemSystem& s, const RandomRveSpec& spec, RveScratc
   c.imposed_L.setZero();
   while (true) {
     // The cell servo holds the normal stresses. With `shear`, the shear stress is brought
-    // to zero too, by a symmetric shear rate L_xy = L_yx = -g sigma_xy / sigma0 updated
-    // every `check` steps (a fifth of the normal gain: the update is delayed), so that the
-    // RVE starts from an isotropic state; a residual shear stress would load the FE model.
+    // to zero too, so that the RVE starts from an isotropic state (a residual shear stress
+    // would load the FE model): a symmetric shear rate L_xy = L_yx held for `check` steps
+    // changes sigma_xy by about 2 G (rate check dt). The rate is set to cancel half of the
+    // current sigma_xy in one update with 2 G ~ 0.8 k_n (a 2D packing's shear modulus is
+    // 0.3-0.4 k_n): a loop gain of ~0.5 at any time step. A gain in 1/s instead grows with
+    // dt and, the update being delayed by `check` steps, overshoots past a loop gain of 2
+    // (measured: a limit cycle at +-28 % sigma0 with dt = 0.225 sqrt(m_min/k_n)).
     if (shear) {
       const Mat2 sig_now = s.stress();
-      const double rate = std::clamp(-0.2 * c.servo_gain * 0.5 * (sig_now(0, 1) + sig_now(1, 0)) / spec.sigma0,
+      const double two_g = 0.8 * s.law.p.kn;
+      const double rate = std::clamp(-0.5 * 0.5 * (sig_now(0, 1) + sig_now(1, 0)) / (two_g * check * s.dt),
                                      -c.max_strain_rate, c.max_strain_rate);
       c.imposed_L(0, 1) = c.imposed_L(1, 0) = rate;
     }
