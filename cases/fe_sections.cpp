@@ -187,6 +187,10 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
   o.dt_min = s.real("dt_min", d.dt_min, Range::positive(), "s", "smallest load step before the run fails");
   o.dt_max = s.real("dt_max", d.dt_max, Range::non_negative(), "s", "largest load step (0: = dt)");
   o.max_iterations = static_cast<int>(s.integer("max_iterations", d.max_iterations, Range::closed(1, 1000), "Newton iterations before a step is cut"));
+  o.stagnation_iterations = static_cast<int>(
+      s.integer("stagnation_iterations", d.stagnation_iterations, Range::closed(0, 1000),
+                "a step whose residual has not fallen below 0.9 times its best for this many iterations is cut "
+                "(0: off)"));
   o.tol_residual = s.real("tol_residual", d.tol_residual, Range::positive(), "", "relative residual tolerance" + residual_help);
   o.tol_displacement = s.real("tol_displacement", d.tol_displacement, Range::positive(), "", "relative correction tolerance");
   o.extrapolate_predictor =

@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -127,6 +128,8 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
   auto set_exact = [&](bool on) {
     for (const auto& mat : m.materials()) mat->set_exact(on);
   };
+  double best = std::numeric_limits<double>::infinity();
+  int since_best = 0;  // iterations since the residual last fell below 0.9 best
   for (int it = 1; it <= opt_.max_iterations; ++it) {
     const auto t0 = Clock::now();
     for (int d = 0; d < nd; ++d) du[d] = u_trial_[d] - u_[d];
@@ -157,6 +160,18 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
       return true;
     }
     if (it == opt_.max_iterations) break;
+    if (res_rel < 0.9 * best) {
+      best = res_rel;
+      since_best = 0;
+    } else if (opt_.stagnation_iterations > 0 && ++since_best >= opt_.stagnation_iterations) {
+      if (log) {
+        std::ostringstream s;
+        s << "t=" << t_new << ": residual stagnates (best " << best << " in the last "
+          << opt_.stagnation_iterations << " iterations); cutting the step";
+        log(s.str());
+      }
+      return false;
+    }
     if (tangent_on_demand_) {
       const int failed_tangent = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
       if (failed_tangent) {

@@ -23,6 +23,11 @@ struct NewtonOptions {
   double dt_min = 1e-6;    // below this the run fails
   double dt_max = 0;       // 0: = dt
   int max_iterations = 25;
+  // Stagnation: a step whose relative residual has not fallen below 0.9 times its best
+  // value for this many iterations is cut at once (0: off, iterate to max_iterations).
+  // For materials whose response is noisy or jumps (FE² RVEs at a metastable state), the
+  // residual then wanders instead of converging and the remaining iterations are wasted.
+  int stagnation_iterations = 0;
   double tol_residual = 1e-8;
   double tol_displacement = 1e-8;
   int easy_iterations = 4;  // a step converged in <= this many iterations lets dt grow
