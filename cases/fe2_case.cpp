@@ -60,6 +60,7 @@ struct Fe2Spec {
   double t_end = 1;
   NewtonOptions newton;
   bool log_iterations = false;
+  ControlSpec control;  // static.control
   int settle_events = 0;          // rve.settle.max_events
   double settle_threshold = 0.01;  // rve.settle.threshold
   // rve
@@ -231,7 +232,7 @@ Fe2Spec read_case(Section& root, std::span<const MaterialModel> extra) {
     d.max_iterations = 15;
     d.tol_residual = 1e-3;
     d.tol_displacement = 1e-3;
-    c.newton = read_static_section(root, d, c.log_iterations,
+    c.newton = read_static_section(root, d, c.log_iterations, c.control,
                                    " (an RVE stress carries its relaxation error)");
   }
   {
@@ -463,6 +464,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
                        std::to_string(model->ngp() - 1) + ")");
   NewtonOptions no = c.newton;
   no.t_end = c.t_end;
+  apply_control(c.control, model->mesh(), no);
   NewtonSolver solver(*model, loads, no);
   if (c.log_iterations) solver.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   mat->attach(*model, solver.initial_states());
@@ -559,6 +561,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     out.series("rve_dem_steps", static_cast<double>(mat->dem_steps()));
     out.series("rve_predictions", static_cast<double>(mat->predictions()));
     out.series("rve_shortcut_error", shortcut_error);
+    if (!no.control_weights.empty()) out.series("control_value", solver.control_value());
   };
   auto checkpoint = [&](const std::string& name) {
     fe2::write_checkpoint((fs::path(opts.out_dir) / name).string(), solver, *mat, step);

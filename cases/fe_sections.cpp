@@ -173,6 +173,33 @@ std::vector<ProbeSpec> read_probes(Section& s) {
   return out;
 }
 
+void apply_control(const ControlSpec& spec, const Mesh& mesh, NewtonOptions& o) {
+  if (!spec.enabled) return;
+  if (spec.increment == 0) throw InputError(spec.where + ".increment: must not be 0");
+  if ((spec.end - 0.0) * spec.increment <= 0)
+    throw InputError(spec.where + ".end: must lie beyond 0 in the direction of the increment (" +
+                     std::to_string(spec.end) + " with increment " + std::to_string(spec.increment) + ")");
+  const auto& nodes = node_set(mesh, spec.set, spec.where + ".set");
+  o.control_weights.assign(2 * mesh.nodes.size(), 0.0);
+  const double w = 1.0 / static_cast<double>(nodes.size());
+  for (int n : nodes) {
+    const Vec2& x = mesh.nodes[n];
+    if (spec.component == "x") o.control_weights[2 * n] += w;
+    else if (spec.component == "y") o.control_weights[2 * n + 1] += w;
+    else {
+      const double r = x.norm();
+      if (!(r > 0)) throw InputError(spec.where + ".component: radial, but node " + std::to_string(n) + " is at the origin");
+      o.control_weights[2 * n] += w * x[0] / r;
+      o.control_weights[2 * n + 1] += w * x[1] / r;
+    }
+  }
+  o.control_from = spec.from;
+  o.control_increment = spec.increment;
+  o.control_min = spec.min;
+  o.control_max = spec.max;
+  o.control_end = spec.end;
+}
+
 std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const Mesh& mesh) {
   std::vector<Probe> out;
   for (const auto& p : specs) out.push_back({p.name, node_set(mesh, p.set, p.where)});
@@ -180,7 +207,7 @@ std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const Mesh& 
 }
 
 NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& log_iterations,
-                                  const std::string& residual_help) {
+                                  ControlSpec& control, const std::string& residual_help) {
   Section s = root.child("static", false, "quasi-static Newton-Raphson settings");
   NewtonOptions o = d;
   o.dt = s.real("dt", d.dt, Range::positive(), "s", "first load step (pseudo-time)");
@@ -198,6 +225,25 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
                "first iterate of a step: tangent solve with the prescribed increments, or the last accepted "
                "increment scaled by the step ratio") == "extrapolate";
   log_iterations = s.boolean("log_iterations", false, "print every Newton iteration");
+  control.enabled = s.has("control");
+  {
+    Section k = s.child("control", false,
+                        "displacement control from t = from on (NewtonOptions::control_weights): each step "
+                        "prescribes the increment of a node set's mean displacement and the load level t is "
+                        "found with it, so a load past a limit point can be followed (t may decrease)");
+    control.where = k.file() + ": " + k.path();
+    const bool required = control.enabled || k.describing();  // required keys of a present section
+    control.set = k.text("set", required ? std::nullopt : std::optional<std::string>(""), "node set whose mean displacement is controlled");
+    control.component = k.choice("component", {"x", "y", "radial"}, "y",
+                                 "x, y, or radial (outward from the origin)");
+    control.from = k.real("from", 0.0, Range::non_negative(), "s", "pseudo-time at which control starts (load control before)");
+    control.increment = k.real("increment", required ? std::nullopt : std::optional<double>(0.0), Range::any(), "m",
+                               "first increment of the controlled displacement per step (its sign: the direction)");
+    control.min = k.real("min", 0.0, Range::non_negative(), "m", "smallest |increment| before the run fails (0: 1e-4 |increment|)");
+    control.max = k.real("max", 0.0, Range::non_negative(), "m", "largest |increment| (0: |increment|)");
+    control.end = k.real("end", 0.0, Range::any(), "m", "the run ends once the controlled displacement passes this value");
+    k.finish();
+  }
   s.finish();
   return o;
 }

@@ -66,10 +66,20 @@ std::vector<MaterialSpec> read_materials_section(core::Section& root,
 std::vector<BoundarySpec> read_boundary_section(core::Section& root);
 // The "probes" list of an "output" section.
 std::vector<ProbeSpec> read_probes(core::Section& output);
+// Displacement control of the static solver ("static.control"): the controlled quantity
+// is the mean displacement of a node set along x, y or the outward radial direction.
+struct ControlSpec {
+  bool enabled = false;
+  std::string set, component = "y", where;
+  double from = 0, increment = 0, min = 0, max = 0, end = 0;
+};
 // The "static" section (Newton-Raphson settings) with a case kind's own defaults;
 // `residual_help` is appended to the help of tol_residual.
 fem::NewtonOptions read_static_section(core::Section& root, const fem::NewtonOptions& defaults,
-                                       bool& log_iterations, const std::string& residual_help = "");
+                                       bool& log_iterations, ControlSpec& control,
+                                       const std::string& residual_help = "");
+// Fills the control fields of `o` from `spec` for the mesh (weights 1/n per controlled dof).
+void apply_control(const ControlSpec& spec, const fem::Mesh& mesh, fem::NewtonOptions& o);
 
 fem::Mesh build_mesh(const MeshSpec& ms, const std::string& case_path);
 // plane: "strain" or "stress".

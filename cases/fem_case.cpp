@@ -41,6 +41,7 @@ struct CaseSpec {
   int every = 1, series_every = 1;
   std::vector<ProbeSpec> probes;
   bool log_iterations = false;
+  ControlSpec control;  // static.control
 };
 
 CaseSpec read_case(Section& root) {
@@ -67,7 +68,7 @@ CaseSpec read_case(Section& root) {
     d.max_iterations = 25;
     d.tol_residual = 1e-8;
     d.tol_displacement = 1e-8;
-    c.newton = read_static_section(root, d, c.log_iterations);
+    c.newton = read_static_section(root, d, c.log_iterations, c.control);
   }
   {
     Section s = root.child("explicit", false, "explicit central-difference settings");
@@ -94,6 +95,7 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
                const std::string& label) {
   NewtonOptions o = c.newton;
   o.t_end = c.t_end;
+  apply_control(c.control, model.mesh(), o);
   NewtonSolver s(model, loads, o);
   if (c.log_iterations) s.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   core::Progress progress(label, 0, opts.progress);

@@ -30,6 +30,11 @@ struct NewtonSolver::LinearSolver {
     }
     return x.allFinite();
   }
+  // Another right-hand side with the last factorization, in place.
+  bool resolve(Eigen::VectorXd& v) {
+    v = symmetric ? Eigen::VectorXd(ldlt.solve(v)) : Eigen::VectorXd(lu.solve(v));
+    return v.allFinite();
+  }
 };
 
 NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options)
@@ -38,10 +43,29 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
   if (opt_.dt_max <= 0) opt_.dt_max = opt_.dt;
   const int nd = model.n_dofs();
   u_.assign(nd, 0.0);
-  u_trial_ = fint_ = fint_conv_ = fext_ = du_prev_ = u_;
+  u_trial_ = fint_ = fint_conv_ = fext_ = dfext_ = du_prev_ = u_;
   conv_.assign(model.n_points(), MaterialState{});
   trial_ = conv_;
   tangents_.assign(model.n_points(), Mat3::Zero());
+  if (!opt_.control_weights.empty()) {
+    if (static_cast<int>(opt_.control_weights.size()) != nd)
+      throw InputError("displacement control: " + std::to_string(opt_.control_weights.size()) +
+                       " weights for " + std::to_string(nd) + " dofs");
+    if (!(opt_.control_increment != 0))
+      throw InputError("displacement control: the increment must not be 0");
+    if (opt_.control_max <= 0) opt_.control_max = std::abs(opt_.control_increment);
+    if (opt_.control_min <= 0) opt_.control_min = 1e-4 * std::abs(opt_.control_increment);
+    // The load level is an unknown of a controlled step: a prescribed displacement that
+    // moved with it would need its own derivative, which the update below leaves out.
+    const auto& pd = loads_.prescribed_dofs();
+    for (std::size_t i = 0; i < pd.size(); ++i)
+      for (double t : {0.5 * (opt_.control_from + opt_.t_end), opt_.t_end})
+        if (loads_.displacement(i, t) != loads_.displacement(i, opt_.control_from))
+          throw InputError("displacement control: the prescribed displacement of dof " + std::to_string(pd[i]) +
+                           " changes after control_from (t = " + std::to_string(opt_.control_from) +
+                           "); only constant ones are allowed there");
+    dq_ = opt_.control_increment;
+  }
   for (const auto& m : model.materials()) {
     lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
     tangent_on_demand_ = tangent_on_demand_ || m->tangent_on_demand();
@@ -51,15 +75,54 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
 
 NewtonSolver::~NewtonSolver() = default;
 
-bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
+bool NewtonSolver::controlled() const {
+  return !opt_.control_weights.empty() && t_ >= opt_.control_from * (1 - 1e-12);
+}
+
+double NewtonSolver::control_value() const {
+  double q = 0;
+  for (std::size_t d = 0; d < opt_.control_weights.size(); ++d) q += opt_.control_weights[d] * u_[d];
+  return q;
+}
+
+bool NewtonSolver::finished() const {
+  if (t_ >= opt_.t_end * (1 - 1e-12)) return true;
+  return controlled() && (control_value() - opt_.control_end) * opt_.control_increment >= 0;
+}
+
+bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   using Clock = std::chrono::steady_clock;
   const FeModel& m = *model_;
-  const double t_new = t_ + dt;
+  const bool control = dq != 0;
+  double& t_new = t_trial_;
+  t_new = t_ + dt;
   const auto& fidx = loads_.free_index();
   const int nd = m.n_dofs(), nf = loads_.n_free();
   loads_.external_force(t_new, fext_);
   std::vector<double> du(nd, 0.0), w(nd, 0.0), g(nd, 0.0);
-  Eigen::VectorXd R(nf), x(nf);
+  Eigen::VectorXd R(nf), x(nf), b(nf);
+  const std::vector<double>& c = opt_.control_weights;
+  const double q_target = control ? control_value() + dq : 0.0;
+  // Controlled steps: the load direction dF_ext/dt at the iterate's load level (one-sided:
+  // the tables are piecewise linear, and a step moves forward in t before a limit point).
+  auto load_direction = [&] {
+    const double h = 1e-6 * std::max(1.0, opt_.t_end);
+    loads_.external_force(t_new + h, dfext_);
+    for (int d = 0; d < nd; ++d)
+      if (fidx[d] >= 0) b[fidx[d]] = (dfext_[d] - fext_[d]) / h;
+  };
+  // c . u of the iterate plus c . (v on the free dofs).
+  auto control_of = [&](const Eigen::VectorXd& v) {
+    double q = 0;
+    for (int d = 0; d < nd; ++d)
+      if (c[d] != 0) q += c[d] * (fidx[d] >= 0 ? v[fidx[d]] : 0.0);
+    return q;
+  };
+  auto control_now = [&] {
+    double q = 0;
+    for (int d = 0; d < nd; ++d) q += c[d] * u_trial_[d];
+    return q;
+  };
   // Predictor (iteration 0) from the converged state: K_ff dx = F_ext - F_int(u_n) - K_fc dU_c
   // with dU_c the increment of the prescribed dofs and K the tangent at u_n. Putting dU_c
   // into the material first would strain only the first layer of elements and make the
@@ -70,14 +133,43 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
     const auto t1 = Clock::now();
     tangent_.assemble(tangents_);
     const auto t2 = Clock::now();
-    const bool ok = lin_->solve(tangent_.matrix(), R, x);
+    bool ok = lin_->solve(tangent_.matrix(), R, x);
+    if (ok && control) {
+      // The load direction with the same factorization: b <- K^-1 dF_ext/dt.
+      load_direction();
+      ok = lin_->resolve(b);
+    }
     const auto t3 = Clock::now();
     t_asm_ += std::chrono::duration<double>(t2 - t1).count();
     t_solve_ = std::chrono::duration<double>(t3 - t2).count();
     if (!ok && log) log("t=" + std::to_string(t_new) + ": tangent factorization failed (" + what + "); cutting the step");
     return ok;
   };
-  if (opt_.extrapolate_predictor && dt_prev_ > 0) {
+  if (control && opt_.extrapolate_predictor && dq_prev_ != 0) {
+    // The last controlled increment, load level included, scaled to dq.
+    const double f = dq / dq_prev_;
+    t_new = t_ + f * dt_prev_;
+    loads_.external_force(t_new, fext_);
+    u_trial_ = u_;
+    for (int d = 0; d < nd; ++d) u_trial_[d] += fidx[d] >= 0 ? f * du_prev_[d] : w[d];
+  } else if (control) {
+    // Tangent predictor along the load direction: K b = dF_ext/dt at u_n, dt = dq / (c . b);
+    // the residual of the converged state (R) is corrected in the first iteration.
+    if (fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_)) return false;
+    R.setZero();
+    if (!solve("predictor")) return false;
+    const double cb = control_of(b);
+    if (!(std::abs(cb) > 0)) {
+      if (log) log("t=" + std::to_string(t_) + ": the load does not move the controlled displacement; cutting the step");
+      return false;
+    }
+    const double dtl = dq / cb;
+    t_new = t_ + dtl;
+    loads_.external_force(t_new, fext_);
+    u_trial_ = u_;
+    for (int d = 0; d < nd; ++d)
+      if (fidx[d] >= 0) u_trial_[d] += dtl * b[fidx[d]];
+  } else if (opt_.extrapolate_predictor && dt_prev_ > 0) {
     const double f = dt / dt_prev_;
     u_trial_ = u_;
     for (int d = 0; d < nd; ++d) u_trial_[d] += fidx[d] >= 0 ? f * du_prev_[d] : w[d];
@@ -100,6 +192,7 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
   // point failed or the residual is not finite.
   double rn = 0, res_rel = 0;
   auto residual = [&](bool with_tangent) {
+    if (control) loads_.external_force(t_new, fext_);
     const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_,
                                            with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
     if (failed) {
@@ -181,6 +274,14 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
     }
     t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!solve("iteration")) return false;
+    if (control) {
+      // du = a + dtl b with c . (u + du) = q_target (Batoz-Dhatt).
+      const double cb = control_of(b);
+      if (!(std::abs(cb) > 0)) return false;
+      const double dtl = (q_target - control_now() - control_of(x)) / cb;
+      x += dtl * b;
+      t_new += dtl;
+    }
     double xn = 0, dn = 0;
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) { u_trial_[d] += x[fidx[d]]; xn += x[fidx[d]] * x[fidx[d]]; }
@@ -193,9 +294,14 @@ bool NewtonSolver::try_step(double dt, NewtonStepReport& rep) {
 
 NewtonStepReport NewtonSolver::step() {
   NewtonStepReport rep;
+  const bool control = controlled();
   while (true) {
-    const double dt = std::min(dt_, opt_.t_end - t_);
-    if (try_step(dt, rep)) {
+    double dt = std::min(dt_, opt_.t_end - t_);
+    // Load control stops exactly at control_from.
+    if (!opt_.control_weights.empty() && !control) dt = std::min(dt, opt_.control_from - t_);
+    const double dq = control ? dq_ : 0.0;
+    if (try_step(dt, dq, rep)) {
+      dt = t_trial_ - t_;
       const FeModel& m = *model_;
       // A commit touches only its own point; an expensive material's commit is costly
       // (FE²: an RVE rebuilt from its snapshot): in parallel.
@@ -204,15 +310,30 @@ NewtonStepReport NewtonSolver::step() {
       for (int k = 0; k < np; ++k) m.material(k / m.ngp()).commit(trial_[k], conv_[k]);
       for (int d = 0; d < m.n_dofs(); ++d) du_prev_[d] = u_trial_[d] - u_[d];
       dt_prev_ = dt;
+      dq_prev_ = dq;
       u_ = u_trial_;
       fint_conv_ = fint_;
-      t_ += dt;
+      t_ = t_trial_;
       rep.t = t_;
       rep.dt = dt;
-      if (rep.iterations <= opt_.easy_iterations) dt_ = std::min(dt_ * opt_.growth, opt_.dt_max);
+      if (rep.iterations <= opt_.easy_iterations) {
+        if (control) dq_ = std::copysign(std::min(std::abs(dq_) * opt_.growth, opt_.control_max), dq_);
+        else dt_ = std::min(dt_ * opt_.growth, opt_.dt_max);
+      }
       return rep;
     }
     ++rep.cuts;
+    if (control) {
+      dq_ = 0.5 * dq;
+      if (std::abs(dq_) < opt_.control_min) {
+        std::ostringstream s;
+        s << "quasi-static Newton (displacement control): no convergence from t=" << t_ << ", controlled value "
+          << control_value() << "; the increment was cut " << rep.cuts << " times down to " << dq_
+          << ", below control_min=" << opt_.control_min << " (output up to t=" << t_ << " is valid)";
+        throw RunError(s.str());
+      }
+      continue;
+    }
     dt_ = 0.5 * dt;
     if (dt_ < opt_.dt_min) {
       std::ostringstream s;

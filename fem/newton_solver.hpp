@@ -38,6 +38,19 @@ struct NewtonOptions {
   // whose every update is costly, such as the FE² RVEs, it often meets the tolerance at
   // the first evaluation).
   bool extrapolate_predictor = false;
+  // Indirect displacement control (Batoz & Dhatt 1979), for loads that pass a limit point:
+  // from t = control_from on, a step prescribes the increment of q = c . u (c =
+  // control_weights, one per dof; e.g. the mean radial displacement of a boundary) and the
+  // load level, the pseudo-time t of F_ext(t), is found with u. Each iteration solves
+  // K a = R and K b = dF_ext/dt with one factorization and takes du = a + dt b with the dt
+  // that keeps c . u on its target; t may decrease after a limit point. Prescribed
+  // displacements must not change after control_from. Empty weights: load control.
+  std::vector<double> control_weights;
+  double control_from = 0;
+  double control_increment = 0;  // first dq; cut and grown like dt
+  double control_min = 0;        // below this |dq| the run fails (0: |control_increment| 1e-4)
+  double control_max = 0;        // largest |dq| (0: |control_increment|)
+  double control_end = 0;        // finished once q passes this value (towards control_increment's sign)
 };
 
 struct NewtonStepReport {
@@ -54,7 +67,11 @@ class NewtonSolver {
   NewtonSolver(const NewtonSolver&) = delete;
   NewtonSolver& operator=(const NewtonSolver&) = delete;
 
-  bool finished() const { return t_ >= opt_.t_end * (1 - 1e-12); }
+  bool finished() const;
+  // Displacement control (NewtonOptions::control_weights): whether the steps are
+  // controlled from the current state on, and the controlled quantity c . u.
+  bool controlled() const;
+  double control_value() const;
   // Advances one accepted step (cutting as needed). Throws RunError if the step would
   // have to become smaller than dt_min; the last converged state stays available.
   NewtonStepReport step();
@@ -76,6 +93,13 @@ class NewtonSolver {
                std::span<const MaterialState> states, std::span<const double> du_prev = {},
                double dt_prev = 0);
   double next_dt() const { return dt_; }
+  // Displacement control state for a restart: the next dq and the last accepted one.
+  double next_dq() const { return dq_; }
+  double previous_dq() const { return dq_prev_; }
+  void restore_control(double next_dq, double dq_prev) {
+    if (next_dq != 0) dq_ = next_dq;
+    dq_prev_ = dq_prev;
+  }
   std::span<const double> previous_increment() const { return du_prev_; }
   double previous_dt() const { return dt_prev_; }
   const FeModel& model() const { return *model_; }
@@ -90,13 +114,16 @@ class NewtonSolver {
 
  private:
   struct LinearSolver;
-  bool try_step(double dt, NewtonStepReport& rep);
+  // dq == 0: a load step of dt; otherwise a controlled step of dq (dt: its first guess).
+  bool try_step(double dt, double dq, NewtonStepReport& rep);
 
   const FeModel* model_;
   AssembledLoads loads_;
   NewtonOptions opt_;
   double t_ = 0, dt_;
-  std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_;
+  double dq_ = 0, dq_prev_ = 0;  // displacement control: next and last accepted dq
+  double t_trial_ = 0;          // load level of the current iterate
+  std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_, dfext_;
   std::vector<double> du_prev_;  // last accepted increment (all dofs)
   double dt_prev_ = 0;           // its step (0: no step accepted yet)
   std::vector<MaterialState> conv_, trial_;

@@ -30,6 +30,8 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
     const auto du = solver.previous_increment();  // the extrapolating predictor's input
     f.write("/checkpoint/du_prev", du, {du.size()});
     f.attribute("/checkpoint", "dt_prev", solver.previous_dt());
+    const std::vector<double> control{solver.next_dq(), solver.previous_dq()};  // displacement control
+    f.write("/checkpoint/control", control, {control.size()});
     std::vector<double> sig, eps, pl, eqp;
     std::vector<std::int64_t> slot, regime;
     for (const auto& s : states) {
@@ -141,6 +143,10 @@ long long read_checkpoint(const std::string& path, fem::NewtonSolver& solver, Rv
     dt_prev = f.read_double_attribute("/checkpoint", "dt_prev");
   }
   solver.restore(t, next_dt, u, fi, states, du_prev, dt_prev);
+  if (f.exists("/checkpoint/control")) {  // absent in checkpoints older than displacement control
+    const auto control = f.read_doubles("/checkpoint/control");
+    if (control.size() == 2) solver.restore_control(control[0], control[1]);
+  }
   const auto poff = f.read_ints("/checkpoint/rve/particle_offset");
   const auto pid = f.read_ints("/checkpoint/rve/particle_id");
   const auto pdata = f.read_doubles("/checkpoint/rve/particle_data");

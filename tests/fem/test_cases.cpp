@@ -207,3 +207,34 @@ TEST(FeCaseErrors, FailingRunThrowsRunErrorAndKeepsOutputValid) {
   EXPECT_GT(f.read_doubles("/series/time").back(), 0.5);
   EXPECT_TRUE(f.exists("/fields/1/displacement"));
 }
+
+TEST(FeCases, PressureFootingUnderDisplacementControlReachesPrandtl) {
+  // The footing case loaded by a pressure ramp (8 c at t = 1, above the limit) instead of a
+  // settlement, under control of the footing's mean settlement: the load level found
+  // reaches the Prandtl pressure, which load control cannot pass.
+  const std::string p = kCases + "fe_footing/case.json";
+  Json j = core::load_json_file(p);
+  j["boundary"][4] = Json{{"type", "pressure"}, {"set", "footing"}, {"function", "ramp"}, {"value", 8e4}, {"t_ramp", 1}};
+  j["static"]["control"] = Json{{"set", "footing"}, {"component", "y"}, {"increment", -2.5e-3}, {"end", -0.05}};
+  const std::string tmp = scratch("pressure_footing.json");
+  std::ofstream(tmp) << j.dump(1);
+  const auto o = options(tmp, "pressure_footing");
+  ASSERT_EQ(cases::run_fem_case(j, o), 0);
+  core::H5File f(o.out_dir + "/run.h5", core::H5File::Mode::Read);
+  const auto t = f.read_doubles("/series/time");
+  const double q = 8e4 * t.back() / 1e4;
+  std::printf("pressure footing under settlement control: q/c = %.4f at 5 cm (Prandtl %.4f)\n", q, 2 + M_PI);
+  EXPECT_NEAR(q / (2 + M_PI), 1.0, 0.05);
+}
+TEST(FeCaseErrors, ControlWithAMovingPrescribedDisplacementIsRefused) {
+  const auto m = error_of("fe_footing", [](Json& j) {
+    j["static"]["control"] = Json{{"set", "footing"}, {"component", "y"}, {"increment", -1e-3}, {"end", -0.05}};
+  });
+  EXPECT_HAS(m, "changes after control_from");
+}
+TEST(FeCaseErrors, ControlEndBehindTheIncrementIsRefused) {
+  const auto m = error_of("fe_footing", [](Json& j) {
+    j["static"]["control"] = Json{{"set", "footing"}, {"increment", -1e-3}, {"end", 0.05}};
+  });
+  EXPECT_HAS(m, "$.static.control.end: must lie beyond 0");
+}

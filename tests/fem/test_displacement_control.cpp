@@ -1,0 +1,131 @@
+// Indirect displacement control of the quasi-static Newton solver (NewtonOptions::
+// control_weights, Batoz-Dhatt): the load level becomes an unknown, so a pressure-loaded
+// structure is followed through its limit load, which load control cannot pass.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/types.hpp"
+#include "fem/linear_elastic.hpp"
+#include "fem/mesh_generators.hpp"
+#include "fem/mohr_coulomb.hpp"
+#include "fem/newton_solver.hpp"
+
+using namespace fdem;
+using namespace fdem::fem;
+
+namespace {
+// Smooth flexible strip footing (half model, b = 1 m) on Tresca soil under a uniform
+// pressure ramped to 8 c over t = 0..1 (above Prandtl's (2 + pi) c), as in
+// Footing.PressureAbovePrandtlFailsWithStepTooSmallMessage.
+struct PressureFooting {
+  static constexpr double b = 1, c = 1e4;
+  std::unique_ptr<FeModel> model;
+  Loads loads;
+  std::vector<int> foot_nodes;
+  explicit PressureFooting(std::shared_ptr<const Material> mat = nullptr) {
+    RectangleSpec rs;
+    rs.type = ElementType::Q8; rs.origin = {0, -4}; rs.lx = 5; rs.ly = 4; rs.nx = 5; rs.ny = 4;
+    Mesh mesh = rectangle_mesh(rs);
+    std::vector<Edge> foot;
+    for (const auto& e : mesh.edge_sets.at("top"))
+      if (std::max(mesh.nodes[e[0]][0], mesh.nodes[e[1]][0]) <= b + 1e-9) foot.push_back(e);
+    for (int n : mesh.node_sets.at("top"))
+      if (mesh.nodes[n][0] <= b + 1e-9) foot_nodes.push_back(n);
+    if (!mat) {
+      MohrCoulombParams p;
+      p.E = 1e7; p.nu = 0.3; p.cohesion = c; p.friction_deg = 0; p.dilatancy_deg = 0;
+      mat = std::make_shared<MohrCoulomb>(p);
+    }
+    model = std::make_unique<FeModel>(std::move(mesh), Integration::Reduced,
+                                      std::vector<std::shared_ptr<const Material>>{mat});
+    const Mesh& m = model->mesh();
+    loads.dirichlet.push_back({m.node_sets.at("left"), 0, false, TimeFunction::constant(0)});
+    loads.dirichlet.push_back({m.node_sets.at("right"), 0, false, TimeFunction::constant(0)});
+    loads.dirichlet.push_back({m.node_sets.at("bottom"), 0, false, TimeFunction::constant(0)});
+    loads.dirichlet.push_back({m.node_sets.at("bottom"), 1, false, TimeFunction::constant(0)});
+    EdgeLoad pr;
+    pr.edges = foot;
+    pr.scale = TimeFunction::ramp(8 * c, 1.0);
+    loads.edge_loads.push_back(pr);
+  }
+  // q = mean vertical displacement of the footing's nodes.
+  std::vector<double> settlement_weights() const {
+    std::vector<double> w(model->n_dofs(), 0.0);
+    for (int n : foot_nodes) w[2 * n + 1] = 1.0 / static_cast<double>(foot_nodes.size());
+    return w;
+  }
+  NewtonOptions controlled(double increment, double end) const {
+    NewtonOptions o;
+    o.dt = 0.05; o.t_end = 1; o.max_iterations = 30;
+    o.tol_residual = 1e-9; o.tol_displacement = 1e-9;
+    o.control_weights = settlement_weights();
+    o.control_increment = increment;
+    o.control_max = std::abs(increment);
+    o.control_end = end;
+    return o;
+  }
+};
+}  // namespace
+
+TEST(DisplacementControl, FollowsAPressureLoadedFootingThroughItsLimitLoad) {
+  // Load control of this problem stops below (2 + pi) c (test_footing.cpp); controlling the
+  // mean settlement reaches a plateau at the limit pressure and goes on along it.
+  PressureFooting f;
+  NewtonSolver s(*f.model, f.loads, f.controlled(-2e-3, -0.06));
+  std::vector<std::pair<double, double>> curve;  // (settlement, q / c)
+  s.run([&](const NewtonStepReport&) { curve.push_back({-s.control_value(), 8 * s.time()}); });
+  ASSERT_GE(curve.size(), 10u);
+  EXPECT_NEAR(curve.back().first, 0.06, 1e-12);  // the steps end exactly on control_end
+  double qmax = 0;
+  for (const auto& [d, q] : curve) qmax = std::max(qmax, q);
+  const double prandtl = 2 + kPi;
+  std::printf("pressure-loaded footing under settlement control: %zu steps, q_max/c = %.4f (Prandtl %.4f), "
+              "q/c at the end %.4f\n", curve.size(), qmax, prandtl, curve.back().second);
+  // The coarse mesh is a few percent stiff (the 30 x 25 Prandtl test: within 5 %).
+  EXPECT_GT(qmax, 0.97 * prandtl);
+  EXPECT_LT(qmax, 1.15 * prandtl);
+  // A plateau: over the last third of the settlement the load changes by less than 1 %.
+  for (const auto& [d, q] : curve)
+    if (d >= 0.04) EXPECT_NEAR(q / curve.back().second, 1.0, 0.01) << "settlement " << d;
+}
+
+TEST(DisplacementControl, ElasticStepsHitTheControlledValueAndTheLinearLoad) {
+  // Linear elastic soil: every controlled step ends on its target settlement, and the load
+  // level found is the one that produces it under load control (q proportional to t).
+  auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
+  PressureFooting f(el);
+  NewtonOptions lo;
+  lo.dt = 0.5; lo.tol_residual = 1e-12; lo.tol_displacement = 1e-12;
+  NewtonSolver load(*f.model, f.loads, lo);
+  load.step();  // t = 0.5
+  double q_half = 0;
+  const auto w = f.settlement_weights();
+  for (std::size_t d = 0; d < w.size(); ++d) q_half += w[d] * load.displacement()[d];
+  NewtonOptions co = f.controlled(0.25 * q_half, 1.5 * q_half);
+  co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
+  NewtonSolver s(*f.model, f.loads, co);
+  int step = 0;
+  while (!s.finished()) {
+    s.step();
+    ++step;
+    EXPECT_NEAR(s.control_value(), 0.25 * step * q_half, 1e-12 * std::abs(q_half));
+    EXPECT_NEAR(s.time(), 0.5 * s.control_value() / q_half, 1e-9);
+  }
+  EXPECT_EQ(step, 6);
+}
+
+TEST(DisplacementControl, PrescribedDisplacementsThatMoveAreRefused) {
+  PressureFooting f;
+  f.loads.dirichlet.push_back({f.model->mesh().node_sets.at("right"), 1, false, TimeFunction::ramp(-1e-3, 1.0)});
+  NewtonOptions o = f.controlled(-1e-3, -0.01);
+  o.control_from = 0.5;
+  EXPECT_THROW(NewtonSolver(*f.model, f.loads, o), InputError);
+  o.control_weights.pop_back();
+  f.loads.dirichlet.pop_back();
+  EXPECT_THROW(NewtonSolver(*f.model, f.loads, o), InputError);  // wrong number of weights
+}
