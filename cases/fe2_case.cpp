@@ -583,7 +583,9 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     internal_force(*model, du, st, trial, fint, buf);  // zero increments: the settled stresses
     const std::vector<double> u(solver.displacement().begin(), solver.displacement().end());
     const std::vector<double> dprev(solver.previous_increment().begin(), solver.previous_increment().end());
+    const double dq_prev = solver.previous_dq();
     solver.restore(solver.time(), no.dt, u, fint, st, dprev, solver.previous_dt());
+    solver.restore_control(no.control_increment, dq_prev);  // displacement control: the first increment again
     ++settles;
     std::ostringstream m;
     m << "t=" << core::fmt(solver.time()) << ": Newton stalled; " << changed.size()
