@@ -301,7 +301,10 @@ NewtonStepReport NewtonSolver::step() {
     if (!opt_.control_weights.empty() && !control) dt = std::min(dt, opt_.control_from - t_);
     const double dq = control ? dq_ : 0.0;
     if (try_step(dt, dq, rep)) {
-      dt = t_trial_ - t_;
+      // A controlled step found its own load increment; a load step keeps dt exactly
+      // (t_ + dt - t_ may differ from dt in the last bit, and the extrapolating predictor
+      // scales by dt / dt_prev).
+      if (control) dt = t_trial_ - t_;
       const FeModel& m = *model_;
       // A commit touches only its own point; an expensive material's commit is costly
       // (FE²: an RVE rebuilt from its snapshot): in parallel.
@@ -313,7 +316,7 @@ NewtonStepReport NewtonSolver::step() {
       dq_prev_ = dq;
       u_ = u_trial_;
       fint_conv_ = fint_;
-      t_ = t_trial_;
+      t_ = control ? t_trial_ : t_ + dt;
       rep.t = t_;
       rep.dt = dt;
       if (rep.iterations <= opt_.easy_iterations) {

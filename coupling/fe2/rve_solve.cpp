@@ -22,12 +22,12 @@ double unbalanced_ratio(const dem::DemSystem& s, RveScratch& sc) {
       const auto j = pl.j[k];
       sc.fx[j] += fx; sc.fy[j] += fy;
       sc.fx[i] -= fx; sc.fy[i] -= fy;
-      fc += std::hypot(fx, fy);
+      fc += std::sqrt(fx * fx + fy * fy);  // not hypot: no overflow here, and 3 % of an RVE solve
       ++nc;
     }
   double fu = 0, dsum = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    fu += std::hypot(sc.fx[i], sc.fy[i]);
+    fu += std::sqrt(sc.fx[i] * sc.fx[i] + sc.fy[i] * sc.fy[i]);
     dsum += 2 * p.r[i];
   }
   // A packing without load (a lattice at zero stress) has round-off contact forces: the
