@@ -35,29 +35,11 @@ TEST(Footing, PrandtlLimitLoadWithinFivePercentTresca) {
 TEST(Footing, PressureAbovePrandtlFailsWithStepTooSmallMessage) {
   // Load control beyond the limit load: Newton cannot converge past q_u, the step is cut
   // down to dt_min and the run stops with a clear RunError; states up to then are kept.
-  const double b = 1, c = 1e4;
-  RectangleSpec rs;
-  rs.type = ElementType::Q8; rs.origin = {0, -4}; rs.lx = 5; rs.ly = 4; rs.nx = 5; rs.ny = 4;
-  Mesh mesh = rectangle_mesh(rs);
-  std::vector<Edge> foot;
-  for (const auto& e : mesh.edge_sets.at("top"))
-    if (std::max(mesh.nodes[e[0]][0], mesh.nodes[e[1]][0]) <= b + 1e-9) foot.push_back(e);
-  MohrCoulombParams p;
-  p.E = 1e7; p.nu = 0.3; p.cohesion = c; p.friction_deg = 0; p.dilatancy_deg = 0;
-  FeModel model(std::move(mesh), Integration::Reduced, {std::make_shared<MohrCoulomb>(p)});
-  const Mesh& m = model.mesh();
-  Loads loads;
-  loads.dirichlet.push_back({m.node_sets.at("left"), 0, false, TimeFunction::constant(0)});
-  loads.dirichlet.push_back({m.node_sets.at("right"), 0, false, TimeFunction::constant(0)});
-  loads.dirichlet.push_back({m.node_sets.at("bottom"), 0, false, TimeFunction::constant(0)});
-  loads.dirichlet.push_back({m.node_sets.at("bottom"), 1, false, TimeFunction::constant(0)});
-  EdgeLoad pr;
-  pr.edges = foot;
-  pr.scale = TimeFunction::ramp(8 * c, 1.0);  // 8c > (2 + pi) c
-  loads.edge_loads.push_back(pr);
+  const double c = test_support::PressureFooting::c;
+  test_support::PressureFooting f;
   NewtonOptions o;
   o.dt = 0.1; o.dt_min = 1e-3; o.max_iterations = 12;
-  NewtonSolver s(model, loads, o);
+  NewtonSolver s(*f.model, f.loads, o);
   try {
     s.run();
     FAIL() << "converged beyond the limit load";
