@@ -176,7 +176,7 @@ std::vector<ProbeSpec> read_probes(Section& s) {
 void apply_control(const ControlSpec& spec, const Mesh& mesh, NewtonOptions& o) {
   if (!spec.enabled) return;
   if (spec.increment == 0) throw InputError(spec.where + ".increment: must not be 0");
-  if ((spec.end - 0.0) * spec.increment <= 0)
+  if (spec.end * spec.increment <= 0)
     throw InputError(spec.where + ".end: must lie beyond 0 in the direction of the increment (" +
                      std::to_string(spec.end) + " with increment " + std::to_string(spec.increment) + ")");
   const auto& nodes = node_set(mesh, spec.set, spec.where + ".set");

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -79,11 +80,16 @@ bool NewtonSolver::controlled() const {
   return !opt_.control_weights.empty() && t_ >= opt_.control_from * (1 - 1e-12);
 }
 
-double NewtonSolver::control_value() const {
+namespace {
+// c . u over all dofs.
+double weighted_sum(const std::vector<double>& c, std::span<const double> u) {
   double q = 0;
-  for (std::size_t d = 0; d < opt_.control_weights.size(); ++d) q += opt_.control_weights[d] * u_[d];
+  for (std::size_t d = 0; d < c.size(); ++d) q += c[d] * u[d];
   return q;
 }
+}  // namespace
+
+double NewtonSolver::control_value() const { return weighted_sum(opt_.control_weights, u_); }
 
 bool NewtonSolver::finished() const {
   if (t_ >= opt_.t_end * (1 - 1e-12)) return true;
@@ -94,8 +100,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   using Clock = std::chrono::steady_clock;
   const FeModel& m = *model_;
   const bool control = dq != 0;
-  double& t_new = t_trial_;
-  t_new = t_ + dt;
+  double t_new = t_ + dt;  // the load level of the iterate (found with u when controlled)
   const auto& fidx = loads_.free_index();
   const int nd = m.n_dofs(), nf = loads_.n_free();
   loads_.external_force(t_new, fext_);
@@ -116,11 +121,6 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     double q = 0;
     for (int d = 0; d < nd; ++d)
       if (c[d] != 0) q += c[d] * (fidx[d] >= 0 ? v[fidx[d]] : 0.0);
-    return q;
-  };
-  auto control_now = [&] {
-    double q = 0;
-    for (int d = 0; d < nd; ++d) q += c[d] * u_trial_[d];
     return q;
   };
   // Predictor (iteration 0) from the converged state: K_ff dx = F_ext - F_int(u_n) - K_fc dU_c
@@ -149,7 +149,6 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     // The last controlled increment, load level included, scaled to dq.
     const double f = dq / dq_prev_;
     t_new = t_ + f * dt_prev_;
-    loads_.external_force(t_new, fext_);
     u_trial_ = u_;
     for (int d = 0; d < nd; ++d) u_trial_[d] += fidx[d] >= 0 ? f * du_prev_[d] : w[d];
   } else if (control) {
@@ -165,7 +164,6 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     }
     const double dtl = dq / cb;
     t_new = t_ + dtl;
-    loads_.external_force(t_new, fext_);
     u_trial_ = u_;
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) u_trial_[d] += dtl * b[fidx[d]];
@@ -192,7 +190,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   // point failed or the residual is not finite.
   double rn = 0, res_rel = 0;
   auto residual = [&](bool with_tangent) {
-    if (control) loads_.external_force(t_new, fext_);
+    if (control) loads_.external_force(t_new, fext_);  // the load level moves with the iterate
     const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_,
                                            with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
     if (failed) {
@@ -247,6 +245,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
       }
     }
     if (converged()) {
+      rep.t = t_new;
       rep.iterations = it;
       rep.residual = res_rel;
       rep.correction = corr_rel;
@@ -278,7 +277,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
       // du = a + dtl b with c . (u + du) = q_target (Batoz-Dhatt).
       const double cb = control_of(b);
       if (!(std::abs(cb) > 0)) return false;
-      const double dtl = (q_target - control_now() - control_of(x)) / cb;
+      const double dtl = (q_target - weighted_sum(c, u_trial_) - control_of(x)) / cb;
       x += dtl * b;
       t_new += dtl;
     }
@@ -304,7 +303,7 @@ NewtonStepReport NewtonSolver::step() {
       // A controlled step found its own load increment; a load step keeps dt exactly
       // (t_ + dt - t_ may differ from dt in the last bit, and the extrapolating predictor
       // scales by dt / dt_prev).
-      if (control) dt = t_trial_ - t_;
+      if (control) dt = rep.t - t_;
       const FeModel& m = *model_;
       // A commit touches only its own point; an expensive material's commit is costly
       // (FE²: an RVE rebuilt from its snapshot): in parallel.
@@ -316,7 +315,7 @@ NewtonStepReport NewtonSolver::step() {
       dq_prev_ = dq;
       u_ = u_trial_;
       fint_conv_ = fint_;
-      t_ = control ? t_trial_ : t_ + dt;
+      t_ = control ? rep.t : t_ + dt;
       rep.t = t_;
       rep.dt = dt;
       if (rep.iterations <= opt_.easy_iterations) {

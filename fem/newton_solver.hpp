@@ -122,7 +122,6 @@ class NewtonSolver {
   NewtonOptions opt_;
   double t_ = 0, dt_;
   double dq_ = 0, dq_prev_ = 0;  // displacement control: next and last accepted dq
-  double t_trial_ = 0;          // load level of the current iterate
   std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_, dfext_;
   std::vector<double> du_prev_;  // last accepted increment (all dofs)
   double dt_prev_ = 0;           // its step (0: no step accepted yet)

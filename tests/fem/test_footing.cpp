@@ -35,7 +35,6 @@ TEST(Footing, PrandtlLimitLoadWithinFivePercentTresca) {
 TEST(Footing, PressureAbovePrandtlFailsWithStepTooSmallMessage) {
   // Load control beyond the limit load: Newton cannot converge past q_u, the step is cut
   // down to dt_min and the run stops with a clear RunError; states up to then are kept.
-  const double c = test_support::PressureFooting::c;
   test_support::PressureFooting f;
   NewtonOptions o;
   o.dt = 0.1; o.dt_min = 1e-3; o.max_iterations = 12;
