@@ -534,8 +534,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", solver.time());
     out.series("settle_events", settles);
-    out.series("iterations", r.iterations);
-    out.series("cuts", r.cuts);
+    write_step_report(out, r);
     // Means over the model (area-weighted Gauss points): the homogeneous element tests.
     Vec4 ms = Vec4::Zero(), me = Vec4::Zero();
     double area = 0, imax = 0, umax = 0;

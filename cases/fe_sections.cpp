@@ -213,11 +213,19 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
   o.dt = s.real("dt", d.dt, Range::positive(), "s", "first load step (pseudo-time)");
   o.dt_min = s.real("dt_min", d.dt_min, Range::positive(), "s", "smallest load step before the run fails");
   o.dt_max = s.real("dt_max", d.dt_max, Range::non_negative(), "s", "largest load step (0: = dt)");
+  o.easy_iterations = static_cast<int>(
+      s.integer("easy_iterations", d.easy_iterations, Range::closed(0, 1000),
+                "a step accepted in at most this many iterations lets the next grow"));
+  o.growth = s.real("growth", d.growth, Range::closed(1, 10), "", "growth factor of the next step after an easy one");
   o.max_iterations = static_cast<int>(s.integer("max_iterations", d.max_iterations, Range::closed(1, 1000), "Newton iterations before a step is cut"));
   o.stagnation_iterations = static_cast<int>(
       s.integer("stagnation_iterations", d.stagnation_iterations, Range::closed(0, 1000),
                 "a step whose residual has not fallen below 0.9 times its best for this many iterations is cut "
                 "(0: off)"));
+  o.accept_residual = s.real(
+      "accept_residual", d.accept_residual, Range::closed(0, 0.5), "",
+      "noise floor: a step that stagnates or runs out of iterations is accepted when its relative residual is at "
+      "most this (0: off, cut); the next step starts from what is left");
   o.tol_residual = s.real("tol_residual", d.tol_residual, Range::positive(), "", "relative residual tolerance" + residual_help);
   o.tol_displacement = s.real("tol_displacement", d.tol_displacement, Range::positive(), "", "relative correction tolerance");
   o.extrapolate_predictor =

@@ -88,6 +88,15 @@ std::unique_ptr<fem::FeModel> build_fe_model(const MeshSpec& ms,
                                              const std::string& plane,
                                              const std::string& case_path);
 std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const fem::Mesh& mesh);
+// Appends the step's Newton figures to out.series: iterations, cuts, residual (relative,
+// of the accepted iterate) and stalled (1: accepted at the noise floor, static.accept_residual).
+template <class Output>
+void write_step_report(Output& out, const fem::NewtonStepReport& r) {
+  out.series("iterations", r.iterations);
+  out.series("cuts", r.cuts);
+  out.series("residual", r.residual);
+  out.series("stalled", r.stalled ? 1 : 0);
+}
 // Appends <name>_ux, _uy (mean displacement), _fx, _fy (summed internal force) and, if v is
 // given, _vx, _vy of every probe to out.series(name, value).
 template <class Output>

@@ -102,8 +102,7 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
   long long step = 0;
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", s.time());
-    out.series("iterations", r.iterations);
-    out.series("cuts", r.cuts);
+    write_step_report(out, r);
     write_probes(out, probes, s.displacement(), s.internal_force());
   };
   record(NewtonStepReport{});

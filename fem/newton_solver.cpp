@@ -244,25 +244,45 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
         log(s.str());
       }
     }
-    if (converged()) {
+    auto accept = [&](bool stalled) {
       rep.t = t_new;
       rep.iterations = it;
       rep.residual = res_rel;
       rep.correction = corr_rel;
+      rep.stalled = stalled;
       return true;
-    }
-    if (it == opt_.max_iterations) break;
+    };
+    if (converged()) return accept(false);
+    // Out of iterations or stagnating: accepted at the noise floor, or cut.
+    auto stop = [&](const std::string& why) {
+      if (res_rel <= opt_.accept_residual) {
+        if (predicted()) {
+          set_exact(true);
+          const bool ok = residual(!tangent_on_demand_);
+          set_exact(false);
+          if (!ok) return false;
+        }
+        if (res_rel <= opt_.accept_residual) {
+          if (log) {
+            std::ostringstream s;
+            s << "t=" << t_new << ": " << why << "; accepted at the noise floor (|R|/ref=" << res_rel
+              << " <= accept_residual=" << opt_.accept_residual << ")";
+            log(s.str());
+          }
+          return accept(true);
+        }
+      }
+      if (log) log("t=" + std::to_string(t_new) + ": " + why + "; cutting the step");
+      return false;
+    };
+    if (it == opt_.max_iterations) return stop("no convergence in " + std::to_string(opt_.max_iterations) + " iterations");
     if (res_rel < 0.9 * best) {
       best = res_rel;
       since_best = 0;
     } else if (opt_.stagnation_iterations > 0 && ++since_best >= opt_.stagnation_iterations) {
-      if (log) {
-        std::ostringstream s;
-        s << "t=" << t_new << ": residual stagnates (best " << best << " in the last "
-          << opt_.stagnation_iterations << " iterations); cutting the step";
-        log(s.str());
-      }
-      return false;
+      std::ostringstream s;
+      s << "residual stagnates (best " << best << " in the last " << opt_.stagnation_iterations << " iterations)";
+      return stop(s.str());
     }
     if (tangent_on_demand_) {
       const int failed_tangent = fem::internal_force(m, du, conv_, trial_, fint_, buf_, tangents_);
@@ -287,8 +307,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     for (int d = 0; d < nd; ++d) dn += (u_trial_[d] - u_[d]) * (u_trial_[d] - u_[d]);
     corr_rel = dn > 0 ? std::sqrt(xn / dn) : (xn > 0 ? 1.0 : 0.0);
   }
-  if (log) log("t=" + std::to_string(t_new) + ": no convergence in " + std::to_string(opt_.max_iterations) + " iterations; cutting the step");
-  return false;
+  return false;  // not reached: the last iteration accepts or cuts
 }
 
 NewtonStepReport NewtonSolver::step() {

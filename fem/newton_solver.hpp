@@ -28,6 +28,13 @@ struct NewtonOptions {
   // For materials whose response is noisy or jumps (FE² RVEs at a metastable state), the
   // residual then wanders instead of converging and the remaining iterations are wasted.
   int stagnation_iterations = 0;
+  // Noise floor (0: off): an attempt that stagnates or runs out of iterations is accepted
+  // instead of cut when its iterate's relative residual is at most this. For a response
+  // made of discrete events (FE² RVEs whose bonds break: the stress of a point jumps, and
+  // nearby strains relax to different states), the residual has a floor that no step size
+  // removes; the total-form residual of the next step then starts from what is left, so
+  // the error is corrected, not accumulated. Accepted steps are reported (stalled).
+  double accept_residual = 0;
   double tol_residual = 1e-8;
   double tol_displacement = 1e-8;
   int easy_iterations = 4;  // a step converged in <= this many iterations lets dt grow
@@ -58,6 +65,7 @@ struct NewtonStepReport {
   int iterations = 0;  // linear solves of the accepted step (predictor included)
   int cuts = 0;        // step cuts before acceptance
   double residual = 0, correction = 0;  // relative values at convergence
+  bool stalled = false;  // accepted at the noise floor (NewtonOptions::accept_residual)
 };
 
 class NewtonSolver {

@@ -1,6 +1,8 @@
 // Stagnation cut of the quasi-static Newton solver (NewtonOptions::stagnation_iterations):
 // a step whose residual wanders without improving is cut after that many iterations
-// instead of max_iterations, and steps that converge are untouched (same bits).
+// instead of max_iterations, and steps that converge are untouched (same bits). The noise
+// floor (NewtonOptions::accept_residual) accepts such a step when its residual is small
+// enough, and the total-form residual of the next step corrects what was left.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "fem/linear_elastic.hpp"
 #include "fem/mesh_generators.hpp"
 #include "fem/mohr_coulomb.hpp"
@@ -121,6 +124,7 @@ TEST(NewtonStagnation, ConvergingStepsAreUnchanged) {
   o.dt = 0.1; o.tol_residual = 1e-10; o.tol_displacement = 1e-10; o.max_iterations = 30;
   NewtonSolver sa(*a.model, a.loads, o);
   o.stagnation_iterations = 2;
+  o.accept_residual = 0.05;  // never used: every step converges
   NewtonSolver sb(*b.model, b.loads, o);
   int iterations = 0;
   while (!sa.finished()) {
@@ -131,4 +135,49 @@ TEST(NewtonStagnation, ConvergingStepsAreUnchanged) {
   }
   EXPECT_GT(iterations, 10 + 10);  // plastic steps took several iterations each
   EXPECT_GT(sa.states()[0].eq_plastic_strain, 0);
+}
+
+namespace {
+NewtonOptions floor_options(double accept) {
+  NewtonOptions o;
+  // Steps of 1e-4 strain that cannot be cut (dt_min = dt): the jumps, about 0.05 of the
+  // stress increment, keep every step above tol_residual.
+  o.dt = 0.1; o.dt_max = 0.1; o.dt_min = 0.1; o.max_iterations = 20;
+  o.tol_residual = 1e-3; o.tol_displacement = 1;
+  o.stagnation_iterations = 4;
+  o.accept_residual = accept;
+  return o;
+}
+}  // namespace
+
+TEST(NewtonNoiseFloor, StalledStepsAreAcceptedAndTheirResidualIsNotAccumulated) {
+  const double exact = 0.3 / 0.7 * 1e-3;  // u_x of the right side, homogeneous solution
+  {
+    auto mat = std::make_shared<JumpyElastic>(1e7, 0.05);
+    Block b(mat);
+    NewtonSolver s(*b.model, b.loads, floor_options(0));
+    EXPECT_THROW(s.run(), RunError);  // without the floor the jumps stop the run
+  }
+  auto mat = std::make_shared<JumpyElastic>(1e7, 0.05);
+  Block b(mat);
+  const double accept = 0.05;
+  NewtonSolver s(*b.model, b.loads, floor_options(accept));
+  int stalled = 0, steps = 0;
+  double worst = 0;
+  s.run([&](const NewtonStepReport& r) {
+    ++steps;
+    stalled += r.stalled ? 1 : 0;
+    worst = std::max(worst, r.residual);
+    EXPECT_EQ(r.cuts, 0);
+  });
+  const auto& right = b.model->mesh().node_sets.at("right");
+  double u = 0;
+  for (int n : right) u += s.displacement()[2 * n] / static_cast<double>(right.size());
+  std::printf("noise floor: %d of %d steps accepted stalled, worst residual %.3g, u_x error %.3g\n", stalled,
+              steps, worst, u / exact - 1);
+  EXPECT_GT(stalled, 0);
+  EXPECT_LE(worst, accept);
+  // The accepted residuals are not summed over the 10 steps (about 8e-2 here): the end
+  // state is within one step's floor of the solution.
+  EXPECT_LT(std::abs(u / exact - 1), worst);
 }
