@@ -77,7 +77,9 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
 NewtonSolver::~NewtonSolver() = default;
 
 bool NewtonSolver::controlled() const {
-  return !opt_.control_weights.empty() && t_ >= opt_.control_from * (1 - 1e-12);
+  // Once a controlled step is accepted (dq_prev_ != 0) control stays on, also when the load
+  // level has fallen below control_from.
+  return !opt_.control_weights.empty() && (t_ >= opt_.control_from * (1 - 1e-12) || dq_prev_ != 0);
 }
 
 namespace {
@@ -96,6 +98,26 @@ bool NewtonSolver::finished() const {
   return controlled() && (control_value() - opt_.control_end) * opt_.control_increment >= 0;
 }
 
+void NewtonSolver::load_at(double t, bool control, std::vector<double>& f) {
+  if (!control || t >= opt_.control_from) {
+    loads_.external_force(t, f);
+    return;
+  }
+  // A controlled load level below control_from (after a limit point): the load continues
+  // along the direction it has just after control_from, F(t) = F(from) + (t - from) F'(from+),
+  // instead of going back along the load path that led to control_from (e.g. re-applying a
+  // pressure that an earlier stage removed).
+  if (control_base_.empty()) {
+    const double h = 1e-6 * std::max(1.0, opt_.t_end);
+    control_base_.resize(f.size());
+    control_slope_.resize(f.size());
+    loads_.external_force(opt_.control_from, control_base_);
+    loads_.external_force(opt_.control_from + h, control_slope_);
+    for (std::size_t d = 0; d < f.size(); ++d) control_slope_[d] = (control_slope_[d] - control_base_[d]) / h;
+  }
+  for (std::size_t d = 0; d < f.size(); ++d) f[d] = control_base_[d] + (t - opt_.control_from) * control_slope_[d];
+}
+
 bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   using Clock = std::chrono::steady_clock;
   const FeModel& m = *model_;
@@ -103,7 +125,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   double t_new = t_ + dt;  // the load level of the iterate (found with u when controlled)
   const auto& fidx = loads_.free_index();
   const int nd = m.n_dofs(), nf = loads_.n_free();
-  loads_.external_force(t_new, fext_);
+  load_at(t_new, control, fext_);
   std::vector<double> du(nd, 0.0), w(nd, 0.0), g(nd, 0.0);
   Eigen::VectorXd R(nf), x(nf), b(nf);
   const std::vector<double>& c = opt_.control_weights;
@@ -112,7 +134,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   // the tables are piecewise linear, and a step moves forward in t before a limit point).
   auto load_direction = [&] {
     const double h = 1e-6 * std::max(1.0, opt_.t_end);
-    loads_.external_force(t_new + h, dfext_);
+    load_at(t_new + h, control, dfext_);
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) b[fidx[d]] = (dfext_[d] - fext_[d]) / h;
   };
@@ -190,7 +212,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   // point failed or the residual is not finite.
   double rn = 0, res_rel = 0;
   auto residual = [&](bool with_tangent) {
-    if (control) loads_.external_force(t_new, fext_);  // the load level moves with the iterate
+    if (control) load_at(t_new, true, fext_);  // the load level moves with the iterate
     const int failed = fem::internal_force(m, du, conv_, trial_, fint_, buf_,
                                            with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
     if (failed) {

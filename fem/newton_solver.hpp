@@ -51,7 +51,9 @@ struct NewtonOptions {
   // load level, the pseudo-time t of F_ext(t), is found with u. Each iteration solves
   // K a = R and K b = dF_ext/dt with one factorization and takes du = a + dt b with the dt
   // that keeps c . u on its target; t may decrease after a limit point. Prescribed
-  // displacements must not change after control_from. Empty weights: load control.
+  // displacements must not change after control_from. Empty weights: load control. Below
+  // control_from (a controlled load level may fall under it) the load continues linearly
+  // with its slope just after control_from, not back along the earlier load path.
   std::vector<double> control_weights;
   double control_from = 0;
   double control_increment = 0;  // first dq; cut and grown like dt
@@ -124,6 +126,8 @@ class NewtonSolver {
   struct LinearSolver;
   // dq == 0: a load step of dt; otherwise a controlled step of dq (dt: its first guess).
   bool try_step(double dt, double dq, NewtonStepReport& rep);
+  // F_ext at load level t; controlled (after control_from), extended linearly below it.
+  void load_at(double t, bool control, std::vector<double>& f);
 
   const FeModel* model_;
   AssembledLoads loads_;
@@ -133,6 +137,7 @@ class NewtonSolver {
   std::vector<double> u_, u_trial_, fint_, fint_conv_, fext_, dfext_;
   std::vector<double> du_prev_;  // last accepted increment (all dofs)
   double dt_prev_ = 0;           // its step (0: no step accepted yet)
+  std::vector<double> control_base_, control_slope_;  // F_ext(control_from) and F_ext'(control_from+)
   std::vector<MaterialState> conv_, trial_;
   std::vector<Mat3> tangents_;
   ElementBuffer buf_;

@@ -99,3 +99,58 @@ TEST(DisplacementControl, PrescribedDisplacementsThatMoveAreRefused) {
   f.loads.dirichlet.pop_back();
   EXPECT_THROW(NewtonSolver(*f.model, f.loads, o), InputError);  // wrong number of weights
 }
+
+TEST(DisplacementControl, LoadLevelBelowControlFromContinuesTheControlledLoad) {
+  // A block on rollers (left, bottom); stage 1 (t 0 -> 1) lowers the pressure on its right
+  // side from p to p/2, stage 2 (t 1 -> 2) presses its top with P = p (t - 1). Under control
+  // of the top's mean u_y from t = 1, steps upwards drive the load level below 1: the top
+  // load must go on linearly (a pull, P < 0), and the right side's pressure must stay at
+  // p/2 instead of rising back along stage 1. Plane strain, homogeneous (block 1 x 1):
+  //   u_x(right) = eps_xx = ((1 - nu^2) s_xx - nu (1 + nu) s_yy) / E,
+  //   u_y(top)   = eps_yy = ((1 - nu^2) s_yy - nu (1 + nu) s_xx) / E,  s_xx = -p/2, s_yy = -P.
+  const double E = 1e7, nu = 0.3, p = 1e5;
+  RectangleSpec rs;
+  rs.type = ElementType::Q4; rs.lx = 1; rs.ly = 1; rs.nx = 2; rs.ny = 2;
+  FeModel model(rectangle_mesh(rs), Integration::Full,
+                std::vector<std::shared_ptr<const Material>>{std::make_shared<LinearElastic>(E, nu, 1.0)});
+  const Mesh& m = model.mesh();
+  Loads loads;
+  loads.dirichlet.push_back({m.node_sets.at("bottom"), 1, false, TimeFunction::constant(0)});
+  loads.dirichlet.push_back({m.node_sets.at("left"), 0, false, TimeFunction::constant(0)});
+  for (const auto& [set, values] : {std::pair<std::string, std::vector<double>>{"right", {p, p / 2, p / 2}},
+                                    std::pair<std::string, std::vector<double>>{"top", {0, 0, p}}}) {
+    EdgeLoad pr;
+    pr.edges = m.edge_sets.at(set);
+    pr.scale = TimeFunction::table({0, 1, 2}, values);
+    loads.edge_loads.push_back(pr);
+  }
+  auto eps = [&](double sxx, double syy) {
+    return std::pair{((1 - nu * nu) * sxx - nu * (1 + nu) * syy) / E, ((1 - nu * nu) * syy - nu * (1 + nu) * sxx) / E};
+  };
+  const auto& top = m.node_sets.at("top");
+  const auto& right = m.node_sets.at("right");
+  NewtonOptions o;
+  o.dt = 0.5; o.t_end = 2; o.tol_residual = 1e-12; o.tol_displacement = 1e-12;
+  o.control_weights.assign(model.n_dofs(), 0.0);
+  for (int n : top) o.control_weights[2 * n + 1] = 1.0 / static_cast<double>(top.size());
+  o.control_from = 1;
+  const double q1 = eps(-p / 2, 0).second, q_end = eps(-p / 2, 3 * p).second;  // t = 1 and t = -2
+  o.control_increment = (q_end - q1) / 6;
+  o.control_max = o.control_increment;
+  o.control_end = q_end;
+  NewtonSolver s(model, loads, o);
+  int controlled_steps = 0;
+  while (!s.finished()) {
+    const bool before = s.controlled();
+    s.step();
+    if (!before) continue;
+    ++controlled_steps;
+    const auto [exx, eyy] = eps(-p / 2, -p * (s.time() - 1));
+    double ux = 0;
+    for (int n : right) ux += s.displacement()[2 * n] / static_cast<double>(right.size());
+    EXPECT_NEAR(s.control_value(), eyy, 1e-9 * std::abs(q_end));
+    EXPECT_NEAR(ux, exx, 1e-9 * std::abs(q_end)) << "t = " << s.time();
+  }
+  EXPECT_EQ(controlled_steps, 6);
+  EXPECT_NEAR(s.time(), -2.0, 1e-9);
+}
