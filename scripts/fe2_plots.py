@@ -21,11 +21,20 @@
   fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
                                                 radial displacement of the inner wall
                                                 along the circumference
+  fe2_plots.py response  OUT_DIR [--out DIR] [--output K ...] [--then DIR ...]
+                                                the section's response: boundary pressures
+                                                (from the case's tables at the load level t)
+                                                against the inner wall's mean radial
+                                                displacement (/series/control_value), the
+                                                outputs K marked; --then: runs restarted
+                                                from OUT_DIR's checkpoints, appended
 OUT_DIR is the run's output folder (run.h5, rve.h5). Compression is plotted positive
 where said (soil convention); the files store tension positive.
 """
 import argparse
+import json
 import os
+import re
 
 import h5py
 import numpy as np
@@ -270,19 +279,74 @@ def inner(a):
     print("wrote", save(fig, a.out, "fe2_inner_wall.png"))
 
 
+def _pressures(case_text, t):
+    """{node set: pressure per series row} of the pressure tables of a case file's text at
+    the load levels t. Under displacement control (static.control), a load level below
+    `from` continues the load linearly with its slope just after `from` (NewtonSolver)."""
+    # Case files allow // comments (core::load_json_file); the strings here hold no "//".
+    case = json.loads(re.sub(r"//[^\n]*", "", case_text))
+    t = np.asarray(t)
+    t0 = case.get("static", {}).get("control", {}).get("from")
+    below = np.zeros(len(t), bool)
+    if t0 is not None:
+        below = np.maximum.accumulate(t >= t0 * (1 - 1e-12)) & (t < t0)
+    out = {}
+    for b in case["boundary"]:
+        if b.get("type") != "pressure" or b.get("function") != "table":
+            continue
+        tt, vv = b["table_t"], b["table_v"]
+        p = np.interp(t, tt, vv)
+        if below.any():
+            h = 1e-6
+            slope = (np.interp(t0 + h, tt, vv) - np.interp(t0, tt, vv)) / h
+            p[below] = np.interp(t0, tt, vv) + (t[below] - t0) * slope
+        out[b["set"]] = p
+    return out
+
+
+def response(a):
+    with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
+        case_text = f["/meta"].attrs["case_text"]
+        t = f["/series/time"][...]
+        q = f["/series/control_value"][...]
+        marks = [(int(k), f[f"/fields/{k}"].attrs["time"]) for k in map(str, a.output or [])]
+    for d in a.then or []:  # runs restarted from this one's checkpoints: their rows follow
+        with h5py.File(os.path.join(d, "run.h5"), "r") as f:
+            t2, q2 = f["/series/time"][...], f["/series/control_value"][...]
+        keep = np.nonzero(t == t2[0])[0]  # the restart's first row is the checkpoint's
+        n = keep[-1] if len(keep) else len(t)
+        t, q = np.concatenate([t[:n], t2]), np.concatenate([q[:n], q2])
+    p = _pressures(case_text if isinstance(case_text, str) else case_text.decode(), t)
+    p0 = p["outer"][0]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for name, style in (("outer", "-"), ("inner", "--")):
+        if name in p:
+            ax.plot(-q * 1e6, p[name] / p0, style, lw=1.2, label=f"p_{name} / sigma0")
+    for k, tk in marks:
+        i = int(np.argmin(np.abs(t - tk)))  # the series row of the output (t is not monotonic, but distinct)
+        ax.plot(-q[i] * 1e6, p["outer"][i] / p0, "o", ms=6, label=f"output {k}, t = {tk:.4g}")
+    ax.set_xlabel(r"inner wall: $-\bar u_r$ [$\mu$m]")
+    ax.set_ylabel(r"pressure / $\sigma_0$")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    print("wrote", save(fig, a.out, "fe2_response.png"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["biaxial", "chains", "invariant", "inner"])
+    ap.add_argument("what", choices=["biaxial", "chains", "invariant", "inner", "response"])
     ap.add_argument("dir")
     ap.add_argument("--out", default=".")
     ap.add_argument("--point", default=None)
     ap.add_argument("--zoom", type=float, default=None, help="invariant: show only x, y < ZOOM mm")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
+    ap.add_argument("--then", nargs="*", default=None, help="response: folders of runs restarted from this one")
     ap.add_argument("--checkpoint", default=None, help="chains: take the RVE from this checkpoint")
     ap.add_argument("--initial", default=None, help="chains --checkpoint: bonds of this checkpoint are the initial ones")
     a = ap.parse_args()
-    {"biaxial": biaxial, "chains": chains, "invariant": invariant, "inner": inner}[a.what](a)
+    {"biaxial": biaxial, "chains": chains, "invariant": invariant, "inner": inner, "response": response}[a.what](a)
 
 
 if __name__ == "__main__":
