@@ -66,7 +66,7 @@ struct NewtonStepReport {
   double t = 0, dt = 0;
   int iterations = 0;  // linear solves of the accepted step (predictor included)
   int cuts = 0;        // step cuts before acceptance
-  double residual = 0, correction = 0;  // relative values at convergence
+  double residual = 0, correction = 0;  // relative values of the accepted iterate
   bool stalled = false;  // accepted at the noise floor (NewtonOptions::accept_residual)
 };
 

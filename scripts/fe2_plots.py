@@ -308,6 +308,8 @@ def response(a):
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         case_text = f["/meta"].attrs["case_text"]
         t = f["/series/time"][...]
+        if "control_value" not in f["/series"]:
+            raise SystemExit(f"response: {a.dir}/run.h5 has no /series/control_value (a run without static.control)")
         q = f["/series/control_value"][...]
         marks = [(int(k), f[f"/fields/{k}"].attrs["time"]) for k in map(str, a.output or [])]
     for d in a.then or []:  # runs restarted from this one's checkpoints: their rows follow
