@@ -83,6 +83,9 @@ bool NewtonSolver::controlled() const {
 }
 
 namespace {
+// Step of the one-sided derivative dF_ext/dt of the piecewise-linear load tables.
+double load_derivative_step(double t_end) { return 1e-6 * std::max(1.0, t_end); }
+
 // c . u over all dofs.
 double weighted_sum(const std::vector<double>& c, std::span<const double> u) {
   double q = 0;
@@ -108,7 +111,7 @@ void NewtonSolver::load_at(double t, bool control, std::vector<double>& f) {
   // instead of going back along the load path that led to control_from (e.g. re-applying a
   // pressure that an earlier stage removed).
   if (control_base_.empty()) {
-    const double h = 1e-6 * std::max(1.0, opt_.t_end);
+    const double h = load_derivative_step(opt_.t_end);
     control_base_.resize(f.size());
     control_slope_.resize(f.size());
     loads_.external_force(opt_.control_from, control_base_);
@@ -133,7 +136,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   // Controlled steps: the load direction dF_ext/dt at the iterate's load level (one-sided:
   // the tables are piecewise linear, and a step moves forward in t before a limit point).
   auto load_direction = [&] {
-    const double h = 1e-6 * std::max(1.0, opt_.t_end);
+    const double h = load_derivative_step(opt_.t_end);
     load_at(t_new + h, control, dfext_);
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) b[fidx[d]] = (dfext_[d] - fext_[d]) / h;
@@ -238,8 +241,12 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
       if (mat->predicted()) return true;
     return false;
   };
-  auto set_exact = [&](bool on) {
-    for (const auto& mat : m.materials()) mat->set_exact(on);
+  // The residual of the same iterate with every point computed for real (no predictions).
+  auto exact_residual = [&] {
+    for (const auto& mat : m.materials()) mat->set_exact(true);
+    const bool ok = residual(!tangent_on_demand_);
+    for (const auto& mat : m.materials()) mat->set_exact(false);
+    return ok;
   };
   double best = std::numeric_limits<double>::infinity();
   int since_best = 0;  // iterations since the residual last fell below 0.9 best
@@ -256,10 +263,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     auto converged = [&] { return (res_rel <= opt_.tol_residual || rn == 0) && corr_rel <= opt_.tol_displacement; };
     if (converged() && predicted()) {
       // Confirmation: the same iterate with every point computed for real.
-      set_exact(true);
-      const bool ok = residual(!tangent_on_demand_);
-      set_exact(false);
-      if (!ok) return false;
+      if (!exact_residual()) return false;
       if (log) {
         std::ostringstream s;
         s << "t=" << t_new << " it=" << it << " confirmed without predictions: |R|/ref=" << res_rel;
@@ -277,22 +281,15 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     if (converged()) return accept(false);
     // Out of iterations or stagnating: accepted at the noise floor, or cut.
     auto stop = [&](const std::string& why) {
+      if (res_rel <= opt_.accept_residual && predicted() && !exact_residual()) return false;
       if (res_rel <= opt_.accept_residual) {
-        if (predicted()) {
-          set_exact(true);
-          const bool ok = residual(!tangent_on_demand_);
-          set_exact(false);
-          if (!ok) return false;
+        if (log) {
+          std::ostringstream s;
+          s << "t=" << t_new << ": " << why << "; accepted at the noise floor (|R|/ref=" << res_rel
+            << " <= accept_residual=" << opt_.accept_residual << ")";
+          log(s.str());
         }
-        if (res_rel <= opt_.accept_residual) {
-          if (log) {
-            std::ostringstream s;
-            s << "t=" << t_new << ": " << why << "; accepted at the noise floor (|R|/ref=" << res_rel
-              << " <= accept_residual=" << opt_.accept_residual << ")";
-            log(s.str());
-          }
-          return accept(true);
-        }
+        return accept(true);
       }
       if (log) log("t=" + std::to_string(t_new) + ": " + why + "; cutting the step");
       return false;
