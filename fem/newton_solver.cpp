@@ -331,13 +331,29 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
 
 NewtonStepReport NewtonSolver::step() {
   NewtonStepReport rep;
-  const bool control = controlled();
+  const bool controlled_run = controlled();
+  // A controlled run ends at the load level t_end: once a controlled step would pass it
+  // (predicted from the last controlled increment, or found so), the last step is a load
+  // step to t_end (past t_end the tables are constant, F' = 0, and the bordered system of
+  // a controlled iterate is singular).
+  bool passed_end = false, end_failed = false;
   while (true) {
-    double dt = std::min(dt_, opt_.t_end - t_);
+    const bool to_end = controlled_run && !end_failed &&
+                        (passed_end || (dq_prev_ != 0 && t_ + dq_ / dq_prev_ * dt_prev_ >= opt_.t_end * (1 - 1e-12)));
+    const bool control = controlled_run && !to_end;
+    double dt = to_end ? opt_.t_end - t_ : std::min(dt_, opt_.t_end - t_);
     // Load control stops exactly at control_from.
-    if (!opt_.control_weights.empty() && !control) dt = std::min(dt, opt_.control_from - t_);
+    if (!opt_.control_weights.empty() && !controlled_run) dt = std::min(dt, opt_.control_from - t_);
     const double dq = control ? dq_ : 0.0;
-    if (try_step(dt, dq, rep)) {
+    bool ok = try_step(dt, dq, rep);
+    if (ok && control && rep.t > opt_.t_end * (1 + 1e-12)) {
+      ok = false;
+      if (!end_failed) {
+        passed_end = true;  // converged past t_end (not predicted): redo as the load step to it
+        continue;
+      }
+    }
+    if (ok) {
       // A controlled step found its own load increment; a load step keeps dt exactly
       // (t_ + dt - t_ may differ from dt in the last bit, and the extrapolating predictor
       // scales by dt / dt_prev).
@@ -350,7 +366,7 @@ NewtonStepReport NewtonSolver::step() {
       for (int k = 0; k < np; ++k) m.material(k / m.ngp()).commit(trial_[k], conv_[k]);
       for (int d = 0; d < m.n_dofs(); ++d) du_prev_[d] = u_trial_[d] - u_[d];
       dt_prev_ = dt;
-      dq_prev_ = dq;
+      dq_prev_ = to_end ? weighted_sum(opt_.control_weights, u_trial_) - control_value() : dq;
       u_ = u_trial_;
       fint_conv_ = fint_;
       t_ = control ? rep.t : t_ + dt;
@@ -363,8 +379,11 @@ NewtonStepReport NewtonSolver::step() {
       return rep;
     }
     ++rep.cuts;
-    if (control) {
-      dq_ = 0.5 * dq;
+    if (controlled_run) {
+      // After a failed load step to t_end, halved controlled steps (a limit load just
+      // below t_end is passed under control).
+      if (to_end) end_failed = true;
+      dq_ = 0.5 * dq_;
       if (std::abs(dq_) < opt_.control_min) {
         std::ostringstream s;
         s << "quasi-static Newton (displacement control): no convergence from t=" << t_ << ", controlled value "

@@ -89,6 +89,33 @@ TEST(DisplacementControl, ElasticStepsHitTheControlledValueAndTheLinearLoad) {
   EXPECT_EQ(step, 6);
 }
 
+TEST(DisplacementControl, AControlledRunEndsExactlyOnTheLastLoadLevel) {
+  // Linear elastic soil, controlled steps of 0.3 q(0.5) towards a far control_end: the
+  // load levels found are 0.15, 0.30, ..., 0.90; the next controlled step would pass
+  // t_end = 1 (the pressure ramp is constant after it, so a controlled iterate there has
+  // no load direction), and the run ends with a load step to exactly t = 1, where q is
+  // twice q(0.5). Before this, the controlled steps past t_end were cut down to
+  // control_min and the run stopped with an error.
+  auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
+  PressureFooting f(el);
+  NewtonOptions lo;
+  lo.dt = 0.5; lo.tol_residual = 1e-12; lo.tol_displacement = 1e-12;
+  NewtonSolver load(*f.model, f.loads, lo);
+  load.step();  // t = 0.5
+  double q_half = 0;
+  const auto w = f.settlement_weights();
+  for (std::size_t d = 0; d < w.size(); ++d) q_half += w[d] * load.displacement()[d];
+  NewtonOptions co = f.controlled(0.3 * q_half, 5 * q_half);
+  co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
+  NewtonSolver s(*f.model, f.loads, co);
+  int steps = 0, cuts = 0;
+  s.run([&](const NewtonStepReport& r) { ++steps; cuts += r.cuts; });
+  EXPECT_EQ(steps, 7);
+  EXPECT_EQ(cuts, 0);
+  EXPECT_EQ(s.time(), 1.0);
+  EXPECT_NEAR(s.control_value(), 2 * q_half, 1e-9 * std::abs(q_half));
+}
+
 TEST(DisplacementControl, PrescribedDisplacementsThatMoveAreRefused) {
   PressureFooting f;
   f.loads.dirichlet.push_back({f.model->mesh().node_sets.at("right"), 1, false, TimeFunction::ramp(-1e-3, 1.0)});
