@@ -10,7 +10,9 @@
 //                      chosen Gauss points p, /rve/<p>/<k>/{position (N,2), radius (N),
 //                      pairs (M,2), fn (M), ft (M), bonded (M), broken_pairs (B,2)}
 //   checkpoint_<step>.h5  the whole multiscale state (fe2_checkpoint.hpp) at chosen steps,
-//                      and checkpoint_last.h5 when a run fails (last converged state)
+//                      and checkpoint_last.h5 at the end of a run (when checkpoints are
+//                      on: its RVEs for the plots, or a longer loading from it), when it
+//                      fails (last converged state) or is interrupted
 //   dem_reference      /series/dem_* in run.h5: the pure-DEM test of the same RVE under a
 //                      mixed-control stress path (biaxial: L_yy imposed, sigma_xx servo)
 #include <omp.h>
@@ -648,6 +650,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     throw RunError(m.str());
   }
   progress.finish(step, solver.time());
+  if (c.checkpoint_every > 0) checkpoint("checkpoint_last.h5");
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   out.series("wall_time", wall);
   out.status("completed");

@@ -92,6 +92,7 @@ std::vector<double> last_fields(const std::string& name) {
 TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
   ASSERT_EQ(run(small_case(), "full", 1), 0);
   ASSERT_TRUE(fs::exists(kDir + "/full/checkpoint_2.h5"));
+  EXPECT_TRUE(fs::exists(kDir + "/full/checkpoint_last.h5"));  // the end state of a completed run
   ASSERT_TRUE(fs::exists(kDir + "/full/rve.h5"));
   share_prepared_rve("full", "restart");
   ASSERT_EQ(run(small_case(), "restart", 1, kDir + "/full/checkpoint_2.h5"), 0);
