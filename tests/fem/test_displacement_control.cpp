@@ -29,6 +29,17 @@ struct PressureFooting : test_support::PressureFooting {
     for (int n : foot_nodes) w[2 * n + 1] = 1.0 / static_cast<double>(foot_nodes.size());
     return w;
   }
+  // The mean settlement at t = 0.5 under load control (one exact step).
+  double settlement_at_half_load() const {
+    NewtonOptions lo;
+    lo.dt = 0.5; lo.tol_residual = 1e-12; lo.tol_displacement = 1e-12;
+    NewtonSolver load(*model, loads, lo);
+    load.step();
+    double q = 0;
+    const auto w = settlement_weights();
+    for (std::size_t d = 0; d < w.size(); ++d) q += w[d] * load.displacement()[d];
+    return q;
+  }
   NewtonOptions controlled(double increment, double end) const {
     NewtonOptions o;
     o.dt = 0.05; o.t_end = 1; o.max_iterations = 30;
@@ -69,13 +80,7 @@ TEST(DisplacementControl, ElasticStepsHitTheControlledValueAndTheLinearLoad) {
   // level found is the one that produces it under load control (q proportional to t).
   auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
   PressureFooting f(el);
-  NewtonOptions lo;
-  lo.dt = 0.5; lo.tol_residual = 1e-12; lo.tol_displacement = 1e-12;
-  NewtonSolver load(*f.model, f.loads, lo);
-  load.step();  // t = 0.5
-  double q_half = 0;
-  const auto w = f.settlement_weights();
-  for (std::size_t d = 0; d < w.size(); ++d) q_half += w[d] * load.displacement()[d];
+  const double q_half = f.settlement_at_half_load();
   NewtonOptions co = f.controlled(0.25 * q_half, 1.5 * q_half);
   co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
   NewtonSolver s(*f.model, f.loads, co);
@@ -98,13 +103,7 @@ TEST(DisplacementControl, AControlledRunEndsExactlyOnTheLastLoadLevel) {
   // control_min and the run stopped with an error.
   auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
   PressureFooting f(el);
-  NewtonOptions lo;
-  lo.dt = 0.5; lo.tol_residual = 1e-12; lo.tol_displacement = 1e-12;
-  NewtonSolver load(*f.model, f.loads, lo);
-  load.step();  // t = 0.5
-  double q_half = 0;
-  const auto w = f.settlement_weights();
-  for (std::size_t d = 0; d < w.size(); ++d) q_half += w[d] * load.displacement()[d];
+  const double q_half = f.settlement_at_half_load();
   NewtonOptions co = f.controlled(0.3 * q_half, 5 * q_half);
   co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
   NewtonSolver s(*f.model, f.loads, co);
