@@ -29,6 +29,12 @@ struct PressureFooting : test_support::PressureFooting {
     for (int n : foot_nodes) w[2 * n + 1] = 1.0 / static_cast<double>(foot_nodes.size());
     return w;
   }
+  // The same, converged to round-off (elastic soil).
+  NewtonOptions controlled_exactly(double increment, double end) const {
+    NewtonOptions o = controlled(increment, end);
+    o.tol_residual = 1e-12; o.tol_displacement = 1e-12;
+    return o;
+  }
   // The mean settlement at t = 0.5 under load control (one exact step).
   double settlement_at_half_load() const {
     NewtonOptions lo;
@@ -78,12 +84,9 @@ TEST(DisplacementControl, FollowsAPressureLoadedFootingThroughItsLimitLoad) {
 TEST(DisplacementControl, ElasticStepsHitTheControlledValueAndTheLinearLoad) {
   // Linear elastic soil: every controlled step ends on its target settlement, and the load
   // level found is the one that produces it under load control (q proportional to t).
-  auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
-  PressureFooting f(el);
+  PressureFooting f(std::make_shared<LinearElastic>(1e7, 0.3, 2000.0));
   const double q_half = f.settlement_at_half_load();
-  NewtonOptions co = f.controlled(0.25 * q_half, 1.5 * q_half);
-  co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
-  NewtonSolver s(*f.model, f.loads, co);
+  NewtonSolver s(*f.model, f.loads, f.controlled_exactly(0.25 * q_half, 1.5 * q_half));
   int step = 0;
   while (!s.finished()) {
     s.step();
@@ -101,12 +104,9 @@ TEST(DisplacementControl, AControlledRunEndsExactlyOnTheLastLoadLevel) {
   // no load direction), and the run ends with a load step to exactly t = 1, where q is
   // twice q(0.5). Before this, the controlled steps past t_end were cut down to
   // control_min and the run stopped with an error.
-  auto el = std::make_shared<LinearElastic>(1e7, 0.3, 2000.0);
-  PressureFooting f(el);
+  PressureFooting f(std::make_shared<LinearElastic>(1e7, 0.3, 2000.0));
   const double q_half = f.settlement_at_half_load();
-  NewtonOptions co = f.controlled(0.3 * q_half, 5 * q_half);
-  co.tol_residual = 1e-12; co.tol_displacement = 1e-12;
-  NewtonSolver s(*f.model, f.loads, co);
+  NewtonSolver s(*f.model, f.loads, f.controlled_exactly(0.3 * q_half, 5 * q_half));
   int steps = 0, cuts = 0;
   s.run([&](const NewtonStepReport& r) { ++steps; cuts += r.cuts; });
   EXPECT_EQ(steps, 7);
