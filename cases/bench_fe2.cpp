@@ -27,7 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// The micro parameters of cases/fe2_hollow_cylinder (see its README).
+// The micro parameters of cases/fe2_hollow_cylinder (see its README) but for the bonds:
+// the bench keeps its weak ones (0.1 sigma0 d, the case's of an earlier version) so that
+// its figures stay comparable from session to session.
 fe2::RveMaterialOptions bench_options(const dem::Particles& p) {
   fe2::RveMaterialOptions o;
   auto& c = o.model.contact;
