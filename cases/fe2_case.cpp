@@ -327,6 +327,28 @@ void write_rve_snapshot(core::H5File& f, const std::string& g, const dem::DemSys
   f.attribute(g, "time", time);
 }
 
+// A restart writes a new run.h5, run.xmf and rve.h5 from its step on. Continued in the
+// folder of the run it continues, it would overwrite that run's history (the steps before
+// the checkpoint): they are moved into <dir>/before_restart_<step>/ first, where the
+// run.xmf still finds its run.h5 (`fe2_plots.py response <that folder> --then <dir>`).
+template <class Log>
+void keep_earlier_output(const std::string& dir, long long step, const Log& log) {
+  const char* names[] = {"run.h5", "run.xmf", "rve.h5"};
+  bool any = false;
+  for (const char* n : names) any = any || fs::exists(fs::path(dir) / n);
+  if (!any) return;
+  fs::path keep = fs::path(dir) / ("before_restart_" + std::to_string(step));
+  for (int k = 2; fs::exists(keep); ++k) keep = fs::path(dir) / ("before_restart_" + std::to_string(step) + "_" + std::to_string(k));
+  std::error_code ec;
+  fs::create_directories(keep, ec);
+  for (const char* n : names)
+    if (!ec && fs::exists(fs::path(dir) / n)) fs::rename(fs::path(dir) / n, keep / n, ec);
+  if (ec)
+    throw RunError("fdem run --restart: cannot move the earlier output of " + dir + " to " + keep.string() + " (" +
+                   ec.message() + "); give another --out folder");
+  log("the output of the run before this restart moved to " + keep.string());
+}
+
 // The pure-DEM reference: the prepared RVE under L_yy imposed and sigma_xx servo-held.
 void run_dem_reference(const Fe2Spec& c, const fe2::RveMaterial& mat, FeOutput& out, const std::string& label) {
   dem::DemSystem s = fe2::build_rve(mat.initial(), mat.options().model);
@@ -537,6 +559,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
                tangent_name(c.rve.tangent), threads);
 
   // --- output ---
+  if (!opts.restart.empty()) keep_earlier_output(opts.out_dir, step, log);
   FeOutput out(opts.out_dir, *model, opts.case_path, opts.case_text, threads);
   core::H5File rh5((fs::path(opts.out_dir) / "rve.h5").string(), core::H5File::Mode::Create);
   // Each packing's bonds (by particle ids; its images keep them): what is broken later.

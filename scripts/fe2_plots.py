@@ -17,8 +17,10 @@
                                                 bonds against the bonds of --initial (default:
                                                 the run's earliest checkpoint)
   fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...] [--zoom MM] [--points] [--vmax V]
-                                                map of the second invariant of strain, per
-                                                element or (--points) per Gauss point
+                         [--spirals PHI]        map of the second invariant of strain, per
+                                                element or (--points) per Gauss point;
+                                                --spirals: the Mohr-Coulomb slip lines
+                                                around the cavity for a friction angle PHI
   fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
                                                 radial displacement of the inner wall
                                                 along the circumference
@@ -251,6 +253,23 @@ def _gauss_point_cells(f):
     return np.array(polys)
 
 
+def _draw_slip_spirals(ax, x, phi_deg, r_max_mm):
+    # Slip lines of a Mohr-Coulomb material around a circular cavity (axisymmetric stress,
+    # the hoop stress the major one): the two families meet the hoop direction at
+    # +-(pi/4 - phi/2), i.e. the logarithmic spirals r = r_int exp(+-(theta - theta0)
+    # tan(pi/4 - phi/2)). Drawn from the inner wall every 15 degrees, both senses.
+    r_int = 1e3 * np.hypot(x[:, 0], x[:, 1]).min()
+    k = np.tan(np.pi / 4 - np.radians(phi_deg) / 2)
+    dtheta = np.log(r_max_mm / r_int) / k  # angle swept from the wall to r_max
+    for t0 in np.radians(np.arange(-90.0, 180.0 + 1e-9, 15.0)):
+        for sense in (1.0, -1.0):
+            th = t0 + sense * np.linspace(0.0, dtheta, 200)
+            r = r_int * np.exp(np.abs(th - t0) * k)
+            ax.plot(r * np.cos(th), r * np.sin(th), color="w", lw=0.7, ls="--", alpha=0.8)
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+
+
 def invariant(a):
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         x, c = _mesh(f)
@@ -272,6 +291,8 @@ def invariant(a):
         pc.set_clim(0, vmax)
         ax.add_collection(pc)
         ax.autoscale_view()
+        if a.spirals is not None:
+            _draw_slip_spirals(ax, x, a.spirals, a.zoom or 1e3 * np.hypot(*x.max(axis=0)))
         if a.zoom:  # the inner region, where the strain localizes (mm)
             ax.set_xlim(0, a.zoom)
             ax.set_ylim(0, a.zoom)
@@ -368,6 +389,8 @@ def main():
     ap.add_argument("--point", default=None)
     ap.add_argument("--zoom", type=float, default=None, help="invariant: show only x, y < ZOOM mm")
     ap.add_argument("--points", action="store_true", help="invariant: per Gauss point (Q8, 2x2), not per element")
+    ap.add_argument("--spirals", type=float, default=None, metavar="PHI",
+                    help="invariant: draw the Mohr-Coulomb slip lines (log spirals) of friction angle PHI degrees")
     ap.add_argument("--vmax", type=float, default=None, help="invariant: top of the colour scale (default: largest value)")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)

@@ -110,6 +110,26 @@ TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
   EXPECT_GT(umax, 0.0);  // something happened
 }
 
+TEST(Fe2Runs, RestartInItsOwnFolderKeepsTheEarlierOutput) {
+  // Continued in its own folder, a restart writes a new run.h5 from its step on; the run it
+  // continues keeps its whole history in before_restart_<step>/ (it was overwritten).
+  fs::remove_all(kDir + "/own");  // a folder left by an earlier test run
+  ASSERT_EQ(run(small_case(), "own", 1), 0);
+  const auto times = series("own", "time");
+  const auto end = last_fields("own");
+  ASSERT_GT(times.size(), 3u);
+  ASSERT_EQ(run(small_case(), "own", 1, kDir + "/own/checkpoint_2.h5"), 0);
+  EXPECT_EQ(series("own/before_restart_2", "time"), times);
+  EXPECT_EQ(last_fields("own/before_restart_2"), end);
+  EXPECT_TRUE(fs::exists(kDir + "/own/before_restart_2/run.xmf"));
+  EXPECT_TRUE(fs::exists(kDir + "/own/before_restart_2/rve.h5"));
+  EXPECT_EQ(last_fields("own"), end);  // the restart's own output: the same end, bit for bit
+  EXPECT_LT(series("own", "time").size(), times.size());
+  // Once more: the restarted run's output is kept beside the first one.
+  ASSERT_EQ(run(small_case(), "own", 1, kDir + "/own/checkpoint_2.h5"), 0);
+  EXPECT_EQ(last_fields("own/before_restart_2_2"), end);
+}
+
 TEST(Fe2Runs, RestartContinuesTheSettleCount) {
   // rve.settle.max_events is an allowance per run: the checkpoint carries the events so
   // far, and a restart starts its count there (before, it started again at 0 and a
