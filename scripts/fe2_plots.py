@@ -17,10 +17,15 @@
                                                 bonds against the bonds of --initial (default:
                                                 the run's earliest checkpoint)
   fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...] [--zoom MM] [--points] [--vmax V]
-                         [--spirals PHI]        map of the second invariant of strain, per
+                         [--spirals ALPHA] [--unwrap]
+                                                map of the second invariant of strain, per
                                                 element or (--points) per Gauss point;
-                                                --spirals: the Mohr-Coulomb slip lines
-                                                around the cavity for a friction angle PHI
+                                                --spirals: log spirals from the inner wall
+                                                at ALPHA degrees to the hoop direction (the
+                                                slip lines around a cavity; Mohr-Coulomb:
+                                                45 - phi/2);
+                                                --unwrap: drawn over theta and ln r, where
+                                                those log spirals are straight lines
   fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
                                                 radial displacement of the inner wall
                                                 along the circumference
@@ -253,21 +258,30 @@ def _gauss_point_cells(f):
     return np.array(polys)
 
 
-def _draw_slip_spirals(ax, x, phi_deg, r_max_mm):
-    # Slip lines of a Mohr-Coulomb material around a circular cavity (axisymmetric stress,
-    # the hoop stress the major one): the two families meet the hoop direction at
-    # +-(pi/4 - phi/2), i.e. the logarithmic spirals r = r_int exp(+-(theta - theta0)
-    # tan(pi/4 - phi/2)). Drawn from the inner wall every 15 degrees, both senses.
-    r_int = 1e3 * np.hypot(x[:, 0], x[:, 1]).min()
-    k = np.tan(np.pi / 4 - np.radians(phi_deg) / 2)
+def _unwrap(p, r_int):
+    # (x, y) -> (theta, ln(r / r_int)), both in degrees: a conformal map (angles kept), in
+    # which the logarithmic spirals r = r_int exp(theta tan(alpha)) are straight lines at
+    # the angle alpha to the theta axis (the hoop direction).
+    th = np.degrees(np.arctan2(p[..., 1], p[..., 0]))
+    return np.stack([th, np.degrees(np.log(np.hypot(p[..., 0], p[..., 1]) / r_int))], axis=-1)
+
+
+def _draw_log_spirals(ax, r_int, alpha_deg, r_max_mm, unwrapped):
+    # Logarithmic spirals from the inner wall, r = r_int exp(+-(theta - theta0) tan(alpha)):
+    # curves at the angle alpha to the hoop direction everywhere, the slip lines of a
+    # material around a circular cavity under an axisymmetric stress (the hoop stress the
+    # major one; Mohr-Coulomb: alpha = 45 - phi/2 degrees). Every 15 degrees, both senses.
+    k = np.tan(np.radians(alpha_deg))
     dtheta = np.log(r_max_mm / r_int) / k  # angle swept from the wall to r_max
     for t0 in np.radians(np.arange(-90.0, 180.0 + 1e-9, 15.0)):
         for sense in (1.0, -1.0):
             th = t0 + sense * np.linspace(0.0, dtheta, 200)
-            r = r_int * np.exp(np.abs(th - t0) * k)
-            ax.plot(r * np.cos(th), r * np.sin(th), color="w", lw=0.7, ls="--", alpha=0.8)
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0)
+            lr = np.abs(th - t0) * k  # ln(r / r_int)
+            if unwrapped:
+                px, py = np.degrees(th), np.degrees(lr)
+            else:
+                px, py = r_int * np.exp(lr) * np.cos(th), r_int * np.exp(lr) * np.sin(th)
+            ax.plot(px, py, color="w", lw=0.7, ls="--", alpha=0.8)
 
 
 def invariant(a):
@@ -284,24 +298,47 @@ def invariant(a):
         else:
             cells = x[c]
             fields = [(f[f"/fields/{k}"].attrs["time"], f[f"/fields/{k}/cell/strain_invariant"][...]) for k in map(str, outs)]
-    fig, axs = plt.subplots(1, len(fields), figsize=(4.5 * len(fields), 4.2), squeeze=False)
+    r_int = 1e3 * np.hypot(x[:, 0], x[:, 1]).min()
+    r_max = a.zoom or 1e3 * np.hypot(x[:, 0], x[:, 1]).max()
+    if a.unwrap:
+        cells = _unwrap(cells * 1e3, r_int)
+    else:
+        cells = cells * 1e3
+    if a.unwrap:  # one panel above the other: each is wide (90 degrees by ln(r_max / r_int))
+        fig, axs = plt.subplots(len(fields), 1, figsize=(9, 0.6 + 9 * np.log(r_max / r_int) / (np.pi / 2) * len(fields)),
+                                squeeze=False)
+        axs = axs.T
+    else:
+        fig, axs = plt.subplots(1, len(fields), figsize=(4.5 * len(fields), 4.2), squeeze=False)
     vmax = a.vmax or max(v.max() for _, v in fields)
     for ax, (t, v) in zip(axs[0], fields):
-        pc = PolyCollection(cells * 1e3, array=v, cmap="viridis", edgecolors="none")
+        pc = PolyCollection(cells, array=v, cmap="viridis", edgecolors="none")
         pc.set_clim(0, vmax)
         ax.add_collection(pc)
         ax.autoscale_view()
         if a.spirals is not None:
-            _draw_slip_spirals(ax, x, a.spirals, a.zoom or 1e3 * np.hypot(*x.max(axis=0)))
-        if a.zoom:  # the inner region, where the strain localizes (mm)
-            ax.set_xlim(0, a.zoom)
-            ax.set_ylim(0, a.zoom)
+            _draw_log_spirals(ax, r_int, a.spirals, r_max, a.unwrap)
+        if a.unwrap:  # theta across, ln(r / r_int) up (in degrees: angles as drawn), r labelled
+            ax.set_xlim(0, 90)
+            ax.set_ylim(0, np.degrees(np.log(r_max / r_int)))
+            rt = [r for r in (7, 8, 9, 10, 12, 14, 17, 20, 25, 30, 35, 43) if r <= r_max + 1e-9]
+            ax.set_yticks(np.degrees(np.log(np.array(rt) / r_int)), [str(r) for r in rt])
+            ax.set_ylabel("r [mm] (log scale)")
+            ax.set_xlabel(r"$\theta$ [deg]")
+        else:
+            if a.zoom:  # the inner region, where the strain localizes (mm)
+                ax.set_xlim(0, a.zoom)
+                ax.set_ylim(0, a.zoom)
+            elif a.spirals is not None:
+                ax.set_xlim(left=0)
+                ax.set_ylim(bottom=0)
+            ax.set_xlabel("x [mm]")
         ax.set_aspect("equal")
         ax.set_title(f"t = {t:.3g}")
-        ax.set_xlabel("x [mm]")
         fig.colorbar(pc, ax=ax, shrink=0.8, label=r"$\sqrt{J_2(\varepsilon)}$")
     fig.tight_layout()
-    print("wrote", save(fig, a.out, "fe2_strain_invariant_points.png" if a.points else "fe2_strain_invariant.png"))
+    name = "fe2_strain_invariant" + ("_points" if a.points else "") + ("_unwrapped" if a.unwrap else "")
+    print("wrote", save(fig, a.out, name + ".png"))
 
 
 def inner(a):
@@ -389,8 +426,10 @@ def main():
     ap.add_argument("--point", default=None)
     ap.add_argument("--zoom", type=float, default=None, help="invariant: show only x, y < ZOOM mm")
     ap.add_argument("--points", action="store_true", help="invariant: per Gauss point (Q8, 2x2), not per element")
-    ap.add_argument("--spirals", type=float, default=None, metavar="PHI",
-                    help="invariant: draw the Mohr-Coulomb slip lines (log spirals) of friction angle PHI degrees")
+    ap.add_argument("--spirals", type=float, default=None, metavar="ALPHA",
+                    help="invariant: draw log spirals from the inner wall at ALPHA degrees to the hoop direction")
+    ap.add_argument("--unwrap", action="store_true",
+                    help="invariant: theta across, ln r up (log spirals are straight lines)")
     ap.add_argument("--vmax", type=float, default=None, help="invariant: top of the colour scale (default: largest value)")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
