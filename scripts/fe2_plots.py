@@ -300,11 +300,11 @@ def invariant(a):
             fields = [(f[f"/fields/{k}"].attrs["time"], f[f"/fields/{k}/cell/strain_invariant"][...]) for k in map(str, outs)]
     r_int = 1e3 * np.hypot(x[:, 0], x[:, 1]).min()
     r_max = a.zoom or 1e3 * np.hypot(x[:, 0], x[:, 1]).max()
-    if a.unwrap:
-        cells = _unwrap(cells * 1e3, r_int)
-    else:
-        cells = cells * 1e3
+    if (a.unwrap or a.spirals is not None) and r_int <= 0:
+        raise SystemExit("invariant --unwrap/--spirals: a mesh around a cavity at the origin (hollow cylinder) only")
+    cells = cells * 1e3
     if a.unwrap:  # one panel above the other: each is wide (90 degrees by ln(r_max / r_int))
+        cells = _unwrap(cells, r_int)
         fig, axs = plt.subplots(len(fields), 1, figsize=(9, 0.6 + 9 * np.log(r_max / r_int) / (np.pi / 2) * len(fields)),
                                 squeeze=False)
         axs = axs.T
