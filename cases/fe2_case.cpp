@@ -144,6 +144,9 @@ void read_rve(Section& root, Fe2Spec& c) {
     p.contact_cohesion = k.real("contact_cohesion", 0.0, Range::non_negative(), "N/m",
                                 "f_c of every unbonded contact: f_n >= -f_c, |f_t| <= mu (f_n + f_c), re-formed on touching "
                                 "(0: off; switched on with the friction after compaction)");
+    p.cohesion_reforms = k.boolean("contact_cohesion_reforms", true,
+                                   "true: every pair within f_c / k_n carries f_c (re-formed on touching); false: only "
+                                   "the contacts of the compacted packing, each until it lets go (a bond that slides)");
     const double e = k.real("restitution", 1.0, Range::closed(0.01, 1), "", "normal restitution (1: no viscous damping)");
     if (e < 1) {
       p.damping = dem::Damping::Restitution;
@@ -479,6 +482,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
           << c.gen.stress_tolerance << ' ' << rm.contact.kn << ' ' << rm.contact.kt << ' ' << rm.contact.restitution
           << ' ' << rm.dt << ' ' << rm.skin << ' ' << rm.local_damping << ' ' << c.prep_tol;
       if (rm.contact.contact_cohesion > 0) key << ' ' << rm.contact.contact_cohesion;  // (older caches: without)
+      if (rm.contact.contact_cohesion > 0 && !rm.contact.cohesion_reforms) key << " fixed";
       const auto hash = std::hash<std::string>{}(key.str());
       cache[p] = (fs::path(opts.out_dir) / ("rve_prepared_" + std::to_string(hash % 1000000007ULL) + ".h5")).string();
     }

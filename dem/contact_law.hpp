@@ -8,7 +8,11 @@
 //   cohesion    f_c / k_n of the attraction holds f_n = k_n delta >= -f_c and
 //               |f_t| <= mu (f_n + f_c): a cohesion that is lost when the pair is pulled
 //               apart and found again when it touches (cemented or wet grains whose
-//               cohesion re-forms; Gilabert, Roux & Castellanos, PRE 2007), unlike a bond
+//               cohesion re-forms; Gilabert, Roux & Castellanos, PRE 2007), unlike a bond;
+//               with cohesion_reforms = false only the pairs marked cohesive carry it
+//               (DemSystem::make_contacts_cohesive: the contacts of a prepared sample)
+//               and a pair that lets go loses it for good: a bond that slides (a
+//               dilating band loses it, the rest of the sample keeps it)
 //   rolling     theta_r += (omega_j - omega_i) dt,  m_r = -k_r theta_r,  |m_r| <= mu_r r_eff |f_n|
 // Forces act on j (minus on i); n points from i to j, t = (-n_y, n_x).
 // The kernel is a small inline function on a kinematics struct (no virtual call per
@@ -41,6 +45,9 @@ struct ContactParams {
   // f_c (N per unit thickness; 0: off). The energy bookkeeping does not count the
   // attraction's well (f_c^2 / 2 k_n per pair): runs that check the energy leave it off.
   double contact_cohesion = 0.0;
+  // true: every pair within reach carries f_c (re-formed on touching); false: only the
+  // pairs marked cohesive, until they let go.
+  bool cohesion_reforms = true;
 
   // zeta = -ln e / sqrt(pi^2 + ln^2 e)
   double damping_ratio() const {
@@ -55,6 +62,7 @@ struct ContactState {
   double ut = 0.0;       // elastic tangential displacement along t (m)
   double theta_r = 0.0;  // elastic relative rotation (rad)
   std::uint8_t bonded = 0;
+  std::uint8_t cohesive = 0;  // carries the contact cohesion (with cohesion_reforms = false)
 };
 
 struct ContactKinematics {
@@ -87,11 +95,14 @@ struct ContactLaw {
   template <bool Energy>
   inline ContactForce force(const ContactKinematics& k, ContactState& s, double dt) const {
     ContactForce out;
-    // Open contact (beyond the attraction's range): history is forgotten.
-    if (!s.bonded && (p.contact_cohesion > 0.0 ? p.kn * k.delta < -p.contact_cohesion : k.delta <= 0.0)) {
+    // Open contact (beyond the attraction's range): history (and a cohesion that does not
+    // re-form) is forgotten.
+    const double fc_open = cohesion_of(s);
+    if (!s.bonded && (fc_open > 0.0 ? p.kn * k.delta < -fc_open : k.delta <= 0.0)) {
       if constexpr (Energy) forget_energy(s, out);
       s.ut = 0.0;
       s.theta_r = 0.0;
+      s.cohesive = 0;
       return out;
     }
     const double ut_old = s.ut, th_old = s.theta_r;
@@ -124,12 +135,13 @@ struct ContactLaw {
         capped_by_friction = false;
       }
     }
-    if (!s.bonded && p.no_tension && fn < -p.contact_cohesion) fn = -p.contact_cohesion;
+    const double fc = s.bonded ? 0.0 : fc_open;  // (a bond broken in shear just now: unbonded)
+    if (!s.bonded && p.no_tension && fn < -fc) fn = -fc;
     s.ut = ut_trial;
     bool slipped = false;
     if (capped_by_friction) {
       // Coulomb, shifted by the contact cohesion (fn >= -f_c there).
-      const double limit = p.contact_cohesion > 0.0 && !s.bonded ? p.mu * (fn + p.contact_cohesion) : p.mu * std::fabs(fn);
+      const double limit = fc > 0.0 ? p.mu * (fn + fc) : p.mu * std::fabs(fn);
       if (std::fabs(ft) > limit) {  // Coulomb slip: scale back, reset u_t consistently
         const double ft_new = std::copysign(limit, ft);
         slipped = true;
@@ -163,6 +175,12 @@ struct ContactLaw {
     out.fn = fn;
     out.ft = ft;
     return out;
+  }
+
+  // The contact cohesion an unbonded pair carries: f_c, or (cohesion_reforms = false) f_c
+  // only while the pair is marked cohesive.
+  double cohesion_of(const ContactState& s) const {
+    return p.cohesion_reforms || s.cohesive ? p.contact_cohesion : 0.0;
   }
 
   // A contact that opens forgets its springs: their energy is dissipated.

@@ -225,7 +225,7 @@ void DemSystem::rebuild() {
   for (std::size_t i = 0; i + 1 < old.start.size(); ++i)
     for (std::int32_t q = old.start[i]; q < old.start[i + 1]; ++q) {
       const ContactState& s = old.state[q];
-      if (s.ut == 0.0 && s.theta_r == 0.0 && !s.bonded) continue;
+      if (s.ut == 0.0 && s.theta_r == 0.0 && !s.bonded && !s.cohesive) continue;
       const auto a = new_index[i], b = new_index[old.j[q]];
       const auto k = pairs_.find(std::min(a, b), std::max(a, b));
       if (k < 0) continue;  // out of range: the contact is open and its history void
@@ -284,6 +284,8 @@ void DemSystem::pair_forces() {
   const ContactLaw& lw = law;
   // Contact cohesion attracts pairs up to this gap (0 without it).
   const double cohesion_gap = lw.p.contact_cohesion > 0.0 ? lw.p.contact_cohesion / lw.p.kn : 0.0;
+  // Pairs marked cohesive lose the mark when they open (only a cohesion that does not re-form).
+  const bool marks = lw.p.contact_cohesion > 0.0 && !lw.p.cohesion_reforms;
   const bool has_rolling = law.p.kr > 0;
   double* part = partial_.data();
 
@@ -308,7 +310,7 @@ void DemSystem::pair_forces() {
         ContactState& s = st[q];
         const double reach = rs + cohesion_gap;
         if (d2 >= reach * reach && !s.bonded) {  // open: the common case for a Verlet list
-          if (s.ut != 0.0 || s.theta_r != 0.0) {  // write only if needed
+          if (s.ut != 0.0 || s.theta_r != 0.0 || (marks && s.cohesive)) {  // write only if needed
             if constexpr (Energy) {
               ContactForce lost;
               lw.forget_energy(s, lost);
@@ -775,6 +777,21 @@ std::int64_t DemSystem::bond_contacts(double gap_tolerance) {
       const double gap = branch(q, static_cast<std::int32_t>(i)).norm() - particles.r[i] - particles.r[j];
       if (gap < gap_tolerance * std::min(particles.r[i], particles.r[j]) && !pairs_.state[q].bonded) {
         pairs_.state[q].bonded = 1;
+        ++made;
+      }
+    }
+  return made;
+}
+
+std::int64_t DemSystem::make_contacts_cohesive() {
+  std::int64_t made = 0;
+  const double range = law.p.kn > 0 ? law.p.contact_cohesion / law.p.kn : 0.0;
+  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
+    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
+      const auto j = pairs_.j[q];
+      const double gap = branch(q, static_cast<std::int32_t>(i)).norm() - particles.r[i] - particles.r[j];
+      if (gap < range && !pairs_.state[q].bonded && !pairs_.state[q].cohesive) {
+        pairs_.state[q].cohesive = 1;
         ++made;
       }
     }

@@ -101,6 +101,10 @@ class DemSystem {
   std::vector<ContactRecord> contacts() const;  // active (touching or bonded) contacts
   // Bonds every pair whose gap is below `gap_tolerance` times the smaller radius.
   std::int64_t bond_contacts(double gap_tolerance);
+  // Marks every unbonded pair within the contact cohesion's range f_c / k_n as cohesive
+  // (ContactParams::cohesion_reforms = false: the pairs that carry f_c until they let go);
+  // returns how many were marked.
+  std::int64_t make_contacts_cohesive();
   std::int64_t bonded_count() const;
   std::int64_t broken_bonds() const { return broken_bonds_; }
   // Largest overlap / smaller radius among active contacts (blow-up detector).

@@ -33,7 +33,7 @@ std::vector<PairHistoryRecord> pair_history(const DemSystem& s) {
   for (std::size_t i = 0; i + 1 < pl.start.size(); ++i)
     for (std::int32_t q = pl.start[i]; q < pl.start[i + 1]; ++q) {
       const auto& st = pl.state[q];
-      if (st.ut == 0.0 && st.theta_r == 0.0 && !st.bonded) continue;
+      if (st.ut == 0.0 && st.theta_r == 0.0 && !st.bonded && !st.cohesive) continue;
       out.push_back({id[i], id[pl.j[q]], st});
     }
   return out;
@@ -93,18 +93,20 @@ void save_packing(const DemSystem& s, const std::string& path) {
   const auto hist = pair_history(s);
   std::vector<std::int64_t> ids;
   std::vector<double> ut, th;
-  std::vector<std::uint8_t> bonded;
+  std::vector<std::uint8_t> bonded, cohesive;
   for (const auto& r : hist) {
     ids.push_back(r.id_i);
     ids.push_back(r.id_j);
     ut.push_back(r.state.ut);
     th.push_back(r.state.theta_r);
     bonded.push_back(r.state.bonded);
+    cohesive.push_back(r.state.cohesive);
   }
   f.write("/packing/history/ids", ids, {hist.size(), 2});
   f.write("/packing/history/ut", ut, {hist.size()});
   f.write("/packing/history/theta_r", th, {hist.size()});
   f.write("/packing/history/bonded", bonded, {hist.size()});
+  f.write("/packing/history/cohesive", cohesive, {hist.size()});
 }
 
 LoadedPacking load_packing(const std::string& path) {
@@ -138,11 +140,16 @@ LoadedPacking load_packing(const std::string& path) {
   const auto ut = f.read_doubles("/packing/history/ut");
   const auto thr = f.read_doubles("/packing/history/theta_r");
   const auto bonded = f.read_ints("/packing/history/bonded");
+  // (packings written before the flag existed: no pair marked cohesive)
+  const auto cohesive = f.exists("/packing/history/cohesive") ? f.read_ints("/packing/history/cohesive")
+                                                              : std::vector<std::int64_t>(ut.size(), 0);
+  if (cohesive.size() != ut.size()) throw InputError(path + ": /packing/history datasets have inconsistent sizes");
   for (std::size_t k = 0; k < ut.size(); ++k) {
     ContactState st;
     st.ut = ut[k];
     st.theta_r = thr[k];
     st.bonded = static_cast<std::uint8_t>(bonded[k]);
+    st.cohesive = static_cast<std::uint8_t>(cohesive[k]);
     out.history.push_back({ids[2 * k], ids[2 * k + 1], st});
   }
   return out;

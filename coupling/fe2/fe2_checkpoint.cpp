@@ -50,7 +50,7 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
     f.write("/checkpoint/states/regime", regime, {np});
     std::vector<std::int64_t> poff{0}, hoff{0}, pid, hids, broken;
     std::vector<double> pdata, hut, hth, cell, info;
-    std::vector<std::uint8_t> hb;
+    std::vector<std::uint8_t> hb, hc;
     for (std::int64_t k = 0; k < static_cast<std::int64_t>(np); ++k) {
       const bool own = material.has(k);
       if (own) {
@@ -68,6 +68,7 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
           hut.push_back(h.state.ut);
           hth.push_back(h.state.theta_r);
           hb.push_back(h.state.bonded);
+          hc.push_back(h.state.cohesive);
         }
         cell.insert(cell.end(), {s.h(0, 0), s.h(0, 1), s.h(1, 0), s.h(1, 1)});
         broken.push_back(s.broken_bonds);
@@ -92,6 +93,7 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
     f.write("/checkpoint/rve/history_ut", hut, {hut.size()});
     f.write("/checkpoint/rve/history_theta_r", hth, {hut.size()});
     f.write("/checkpoint/rve/history_bonded", hb, {hut.size()});
+    f.write("/checkpoint/rve/history_cohesive", hc, {hut.size()});
     f.write("/checkpoint/rve/cell", cell, {np, 4});
     f.write("/checkpoint/rve/broken_bonds", broken, {np});
     f.write("/checkpoint/rve/info", info, {np, kInfoCols});
@@ -160,6 +162,12 @@ CheckpointCounters read_checkpoint(const std::string& path, fem::NewtonSolver& s
   const auto hut = f.read_doubles("/checkpoint/rve/history_ut");
   const auto hth = f.read_doubles("/checkpoint/rve/history_theta_r");
   const auto hb = f.read_ints("/checkpoint/rve/history_bonded");
+  // (checkpoints written before the flag existed: no pair marked cohesive)
+  const auto hc = f.exists("/checkpoint/rve/history_cohesive") ? f.read_ints("/checkpoint/rve/history_cohesive")
+                                                               : std::vector<std::int64_t>(hut.size(), 0);
+  if (hc.size() != hut.size())
+    throw InputError(where + ": checkpoint '" + path + "': /checkpoint/rve/history_cohesive has " +
+                     std::to_string(hc.size()) + " entries, history_ut " + std::to_string(hut.size()));
   const auto cell = f.read_doubles("/checkpoint/rve/cell");
   const auto broken = f.read_ints("/checkpoint/rve/broken_bonds");
   const auto info = f.read_doubles("/checkpoint/rve/info");
@@ -182,6 +190,7 @@ CheckpointCounters read_checkpoint(const std::string& path, fem::NewtonSolver& s
       st.ut = hut[h];
       st.theta_r = hth[h];
       st.bonded = static_cast<std::uint8_t>(hb[h]);
+      st.cohesive = static_cast<std::uint8_t>(hc[h]);
       s.history.push_back({hids[2 * h], hids[2 * h + 1], st});
     }
     s.h << cell[4 * k], cell[4 * k + 1], cell[4 * k + 2], cell[4 * k + 3];

@@ -108,9 +108,14 @@ dem::DemSystem prepare_random_rve(const RandomRveSpec& spec, const RveModel& mod
   s.law.p.contact_cohesion = model.contact.contact_cohesion;
   std::int64_t nb = 0;
   if (spec.bonds) nb = s.bond_contacts(spec.bond_gap);
+  // A contact cohesion that does not re-form: the compacted packing's unbonded contacts
+  // carry it (until they let go), new contacts never do.
+  std::int64_t nc = 0;
+  if (s.law.p.contact_cohesion > 0 && !s.law.p.cohesion_reforms) nc = s.make_contacts_cohesive();
   const auto n2 = servo_until(s, spec, sc, "relaxation with friction and bonds, zero shear stress", true);
   if (log)
-    log("friction " + core::fmt(spec.friction) + ", " + std::to_string(nb) + " bonds, relaxed at sigma0: " +
+    log("friction " + core::fmt(spec.friction) + ", " + std::to_string(nb) + " bonds" +
+        (nc ? ", " + std::to_string(nc) + " cohesive contacts" : std::string()) + ", relaxed at sigma0: " +
         std::to_string(n2) + " steps");
   c.stress_controlled = {false, false};
   c.imposed_L.setZero();

@@ -17,7 +17,7 @@ void take_snapshot(const dem::DemSystem& s, std::int64_t broken_bonds, RveSnapsh
   for (std::size_t i = 0; i + 1 < pl.start.size(); ++i)
     for (std::int32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
       const auto& st = pl.state[k];
-      if (st.ut == 0.0 && st.theta_r == 0.0 && !st.bonded) continue;
+      if (st.ut == 0.0 && st.theta_r == 0.0 && !st.bonded && !st.cohesive) continue;
       out.history.push_back({p.id[i], p.id[pl.j[k]], st});
     }
 }

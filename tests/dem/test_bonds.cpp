@@ -3,7 +3,8 @@
 // for good, and the contact becomes purely frictional (no tension with no_tension).
 // Contact cohesion (contact_cohesion f_c): every unbonded pair within the range f_c / k_n
 // carries f_n = k_n delta >= -f_c and slips at mu (f_n + f_c); pulled beyond, it lets go,
-// and it attracts again when it comes back.
+// and it attracts again when it comes back. Without re-forming (cohesion_reforms = false)
+// only the pairs marked cohesive carry it, and one that lets go loses it for good.
 // The pair is driven (inv_m = inv_I = 0, constant velocities), so the loading is exact:
 // tension kn v t, shear kt v t; the force grows by kn v dt (kt v dt) per step, which
 // bounds how far below the strength the last carried force may be.
@@ -29,7 +30,8 @@ std::size_t idx(const DemSystem& s, std::int64_t id) {
 
 // Disk 0 at the origin, disk 1 at (2R - delta0, 0); both driven; bonded unless told not
 // to (bond = false), with the contact cohesion fc.
-DemSystem bonded_pair(double delta0, double mu, double bn, double bt, double skin, double fc = 0, bool bond = true) {
+DemSystem bonded_pair(double delta0, double mu, double bn, double bt, double skin, double fc = 0, bool bond = true,
+                      bool cohesion_reforms = true) {
   DemSystem s;
   s.particles.add(0, Vec2(0, 0), kR, 1.0);
   s.particles.add(1, Vec2(2 * kR - delta0, 0), kR, 1.0);
@@ -42,6 +44,7 @@ DemSystem bonded_pair(double delta0, double mu, double bn, double bt, double ski
   p.bond_normal_strength = bn;
   p.bond_shear_strength = bt;
   p.contact_cohesion = fc;
+  p.cohesion_reforms = cohesion_reforms;
   s.law = ContactLaw(p);
   s.dt = kDt;
   s.skin = skin;
@@ -225,5 +228,64 @@ TEST(ContactCohesion, ShearedPairSlipsAtMuTimesNormalForcePlusCohesion) {
     ASSERT_EQ(c.size(), 1u);
     EXPECT_NEAR(c[0].fn, kKn * (2 * kR - c[0].branch.norm()), 1e-9);
     EXPECT_NEAR(std::abs(c[0].ft), mu * (c[0].fn + fc), 1e-9);
+  }
+}
+
+TEST(ContactCohesion, WithoutReformingOnlyMarkedPairsHoldItAndLoseItForGood) {
+  const double fc = 2.0, v = 0.01;
+  // Not marked: no tension at all.
+  {
+    DemSystem s = bonded_pair(0.0, 0.5, 0.0, 0.0, 2e-3, fc, false, false);
+    set_velocity(s, 1, Vec2(v, 0));
+    for (int k = 0; k < 400; ++k) {
+      s.step();
+      ASSERT_GE(fn_on_1(s), 0.0) << "an unmarked pair carried tension at step " << k;
+    }
+  }
+  DemSystem s = bonded_pair(0.0, 0.5, 0.0, 0.0, 2e-3, fc, false, false);
+  EXPECT_EQ(s.make_contacts_cohesive(), 1);
+  EXPECT_EQ(s.make_contacts_cohesive(), 0);  // already marked
+  set_velocity(s, 1, Vec2(v, 0));
+  double max_tension = 0;
+  std::int64_t released = -1;
+  for (std::int64_t k = 0; k < 1000 && released < 0; ++k) {
+    s.step();
+    const double gap = std::hypot(s.particles.x[idx(s, 1)] - s.particles.x[idx(s, 0)], 0.0) - 2 * kR;
+    if (fn_on_1(s) == 0.0 && gap > 0) released = k;
+    else max_tension = std::max(max_tension, -fn_on_1(s));
+  }
+  ASSERT_GE(released, 0) << "the pair never let go";
+  EXPECT_LE(max_tension, fc);
+  EXPECT_GE(max_tension, fc - kKn * v * kDt * (1 + 1e-6));
+  EXPECT_EQ(s.pairs().state[0].cohesive, 0);  // lost
+  // Back into contact and apart again: compression only, never attracted.
+  s.run(100);
+  set_velocity(s, 1, Vec2(-v, 0));
+  bool pushed = false;
+  for (std::int64_t k = 0; k < 2000 && !pushed; ++k) {
+    s.step();
+    ASSERT_GE(fn_on_1(s), 0.0) << "the cohesion came back at step " << k;
+    pushed = fn_on_1(s) > 0.0;
+  }
+  EXPECT_TRUE(pushed);
+  set_velocity(s, 1, Vec2(v, 0));
+  for (int k = 0; k < 600; ++k) {
+    s.step();
+    ASSERT_GE(fn_on_1(s), 0.0) << "tension after the cohesion was lost, step " << k;
+  }
+}
+
+TEST(ContactCohesion, MarkedPairSlidesWithItsCohesionAndAnUnmarkedOneWithout) {
+  const double delta0 = 1e-5, v = 0.01, mu = 0.5, fc = 2.0;
+  for (bool mark : {true, false}) {
+    SCOPED_TRACE(mark ? "marked" : "not marked");
+    DemSystem s = bonded_pair(delta0, mu, 0.0, 0.0, 2e-3, fc, false, false);
+    if (mark) EXPECT_EQ(s.make_contacts_cohesive(), 1);
+    set_velocity(s, 1, Vec2(0, v));  // slides along t = (0, 1), keeps touching
+    s.run(2000);
+    const auto c = s.contacts();
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_NEAR(std::abs(c[0].ft), mu * (c[0].fn + (mark ? fc : 0.0)), 1e-9);
+    EXPECT_EQ(s.pairs().state[0].cohesive, mark ? 1 : 0);  // sliding does not lose it
   }
 }

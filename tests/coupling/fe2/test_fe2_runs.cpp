@@ -2,8 +2,10 @@
 // checkpoint equals an uninterrupted run, 1 thread equals 2 threads (same bits), and bad
 // input or a failing run stop with a clear message.
 #include <gtest/gtest.h>
+
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +130,41 @@ TEST(Fe2Runs, RestartInItsOwnFolderKeepsTheEarlierOutput) {
   // Once more: the restarted run's output is kept beside the first one.
   ASSERT_EQ(run(small_case(), "own", 1, kDir + "/own/checkpoint_2.h5"), 0);
   EXPECT_EQ(last_fields("own/before_restart_2_2"), end);
+}
+
+TEST(Fe2Runs, ContactCohesionWithoutReformingIsPreparedCheckpointedAndRestartsBitForBit) {
+  // contact.contact_cohesion_reforms = false: the compacted packing's contacts are marked
+  // cohesive (prepared cache and checkpoints carry the flag), a restart gives the same bits,
+  // and the response differs from the re-forming cohesion's.
+  auto j = small_case();
+  j["rve"]["generate"]["bonds"] = false;
+  j["rve"]["contact"]["bond_normal_strength"] = 0.0;
+  j["rve"]["contact"]["bond_shear_strength"] = 0.0;
+  j["rve"]["contact"]["contact_cohesion"] = 75.0;
+  auto fixed = j;
+  fixed["rve"]["contact"]["contact_cohesion_reforms"] = false;
+  ASSERT_EQ(run(fixed, "cohesion_fixed", 1), 0);
+  ASSERT_EQ(run(j, "cohesion_reforms", 1), 0);
+  {
+    core::H5File f(kDir + "/cohesion_fixed/checkpoint_2.h5", core::H5File::Mode::Read);
+    const auto hc = f.read_ints("/checkpoint/rve/history_cohesive");
+    EXPECT_GT(std::count(hc.begin(), hc.end(), 1), 100);  // 8 RVEs of 64 disks, ~2 contacts per disk
+    core::H5File g(kDir + "/cohesion_reforms/checkpoint_2.h5", core::H5File::Mode::Read);
+    const auto hr = g.read_ints("/checkpoint/rve/history_cohesive");
+    EXPECT_EQ(std::count(hr.begin(), hr.end(), 1), 0);  // re-forming: no pair is marked
+  }
+  share_prepared_rve("cohesion_fixed", "cohesion_fixed_restart");
+  ASSERT_EQ(run(fixed, "cohesion_fixed_restart", 1, kDir + "/cohesion_fixed/checkpoint_2.h5"), 0);
+  const auto a = last_fields("cohesion_fixed"), b = last_fields("cohesion_fixed_restart"),
+             c = last_fields("cohesion_reforms");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  double diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], b[i]) << "restart differs at entry " << i;
+    diff = std::max(diff, std::abs(a[i] - c[i]));
+  }
+  EXPECT_GT(diff, 0.0);  // another material
 }
 
 TEST(Fe2Runs, RestartContinuesTheSettleCount) {
