@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "dem/dem_system.hpp"
 
@@ -63,6 +64,22 @@ void set_velocity(DemSystem& s, std::int64_t id, Vec2 v) {
 
 // Normal force on disk 1 along +x (positive: pushed away from disk 0, negative: tension).
 double fn_on_1(const DemSystem& s) { return s.particles.fx[idx(s, 1)]; }
+
+// Pulls disk 1 away at v until the pair lets go (no force at a gap); within the range the
+// force must be the spring of the current geometry, in tension. Returns the step it let
+// go at (-1: never) and the largest tension carried.
+std::pair<std::int64_t, double> pull_until_released(DemSystem& s, double v, double fc) {
+  set_velocity(s, 1, Vec2(v, 0));
+  double max_tension = 0;
+  for (std::int64_t k = 0; k < 1000; ++k) {
+    s.step();
+    const double gap = std::hypot(s.particles.x[idx(s, 1)] - s.particles.x[idx(s, 0)], 0.0) - 2 * kR;
+    if (fn_on_1(s) == 0.0 && gap > 0) return {k, max_tension};
+    EXPECT_NEAR(fn_on_1(s), -kKn * gap, 1e-9 * fc);
+    max_tension = std::max(max_tension, -fn_on_1(s));
+  }
+  return {-1, max_tension};
+}
 
 }  // namespace
 
@@ -185,19 +202,7 @@ TEST(ContactCohesion, PulledPairHoldsTensionToTheCohesionLetsGoAndAttractsAgainW
   const double fc = 2.0, v = 0.01;  // tension grows by kn v dt = 0.01 N per step
   DemSystem s = bonded_pair(0.0, 0.5, 0.0, 0.0, 2e-3, fc, false);
   EXPECT_EQ(s.bonded_count(), 0);
-  set_velocity(s, 1, Vec2(v, 0));
-  double max_tension = 0;
-  std::int64_t released = -1;
-  for (std::int64_t k = 0; k < 1000 && released < 0; ++k) {
-    s.step();
-    const double gap = std::hypot(s.particles.x[idx(s, 1)] - s.particles.x[idx(s, 0)], 0.0) - 2 * kR;
-    if (fn_on_1(s) == 0.0 && gap > 0) released = k;
-    else {
-      // within the range: the spring of the current geometry, in tension
-      EXPECT_NEAR(fn_on_1(s), -kKn * gap, 1e-9 * fc);
-      max_tension = std::max(max_tension, -fn_on_1(s));
-    }
-  }
+  const auto [released, max_tension] = pull_until_released(s, v, fc);
   ASSERT_GE(released, 0) << "the pair never let go";
   EXPECT_LE(max_tension, fc);
   EXPECT_GE(max_tension, fc - kKn * v * kDt * (1 + 1e-6));
@@ -245,15 +250,7 @@ TEST(ContactCohesion, WithoutReformingOnlyMarkedPairsHoldItAndLoseItForGood) {
   DemSystem s = bonded_pair(0.0, 0.5, 0.0, 0.0, 2e-3, fc, false, false);
   EXPECT_EQ(s.make_contacts_cohesive(), 1);
   EXPECT_EQ(s.make_contacts_cohesive(), 0);  // already marked
-  set_velocity(s, 1, Vec2(v, 0));
-  double max_tension = 0;
-  std::int64_t released = -1;
-  for (std::int64_t k = 0; k < 1000 && released < 0; ++k) {
-    s.step();
-    const double gap = std::hypot(s.particles.x[idx(s, 1)] - s.particles.x[idx(s, 0)], 0.0) - 2 * kR;
-    if (fn_on_1(s) == 0.0 && gap > 0) released = k;
-    else max_tension = std::max(max_tension, -fn_on_1(s));
-  }
+  const auto [released, max_tension] = pull_until_released(s, v, fc);
   ASSERT_GE(released, 0) << "the pair never let go";
   EXPECT_LE(max_tension, fc);
   EXPECT_GE(max_tension, fc - kKn * v * kDt * (1 + 1e-6));
