@@ -769,33 +769,33 @@ double DemSystem::unbalanced_force_ratio() const {
   return (fu / particles.size()) / (fc / c.size());
 }
 
-std::int64_t DemSystem::bond_contacts(double gap_tolerance) {
+template <class Mark>
+std::int64_t DemSystem::mark_pairs(Mark mark) {
   std::int64_t made = 0;
   for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
     for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
       const auto j = pairs_.j[q];
       const double gap = branch(q, static_cast<std::int32_t>(i)).norm() - particles.r[i] - particles.r[j];
-      if (gap < gap_tolerance * std::min(particles.r[i], particles.r[j]) && !pairs_.state[q].bonded) {
-        pairs_.state[q].bonded = 1;
-        ++made;
-      }
+      made += mark(gap, std::min(particles.r[i], particles.r[j]), pairs_.state[q]);
     }
   return made;
 }
 
+std::int64_t DemSystem::bond_contacts(double gap_tolerance) {
+  return mark_pairs([&](double gap, double r_min, ContactState& st) {
+    if (gap >= gap_tolerance * r_min || st.bonded) return false;
+    st.bonded = 1;
+    return true;
+  });
+}
+
 std::int64_t DemSystem::make_contacts_cohesive() {
-  std::int64_t made = 0;
   const double range = law.p.kn > 0 ? law.p.contact_cohesion / law.p.kn : 0.0;
-  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
-    for (std::int32_t q = pairs_.start[i]; q < pairs_.start[i + 1]; ++q) {
-      const auto j = pairs_.j[q];
-      const double gap = branch(q, static_cast<std::int32_t>(i)).norm() - particles.r[i] - particles.r[j];
-      if (gap < range && !pairs_.state[q].bonded && !pairs_.state[q].cohesive) {
-        pairs_.state[q].cohesive = 1;
-        ++made;
-      }
-    }
-  return made;
+  return mark_pairs([&](double gap, double, ContactState& st) {
+    if (gap >= range || st.bonded || st.cohesive) return false;
+    st.cohesive = 1;
+    return true;
+  });
 }
 
 std::int64_t DemSystem::bonded_count() const {

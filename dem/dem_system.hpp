@@ -121,6 +121,9 @@ class DemSystem {
   template <bool Energy>
   void gather_and_kick(bool kick);
   Vec2 branch(std::size_t p, std::int32_t i) const;
+  // Calls mark(gap, smaller radius, state) on every listed pair; returns how many it marked.
+  template <class Mark>
+  std::int64_t mark_pairs(Mark mark);
 
   PairList pairs_;
   std::vector<ContactState> wall_state_;
