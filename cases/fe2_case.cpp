@@ -172,6 +172,11 @@ void read_rve(Section& root, Fe2Spec& c) {
     o.check_interval = static_cast<int>(s.integer("check_interval", 20, Range::closed(1, 1e6), "relaxation steps between two checks"));
     o.max_relax_steps = s.integer("max_relax_steps", 20000, Range::closed(1, 1e10),
                                   "relaxation steps after which the RVE has failed (the step is cut)");
+    o.accept_unbalanced = s.real("accept_unbalanced", 0.0, Range::half_open(0, 1), "",
+                                 "fallback: an RVE above tol_unbalanced after max_relax_steps is accepted if its ratio "
+                                 "is at most this (0: off, it has failed; the series rve_max_unbalanced shows it)");
+    if (!s.describing() && o.accept_unbalanced > 0 && o.accept_unbalanced < o.tol_unbalanced)
+      s.fail("accept_unbalanced", "must be 0 (off) or >= tol_unbalanced");
     o.p_floor = s.real("p_floor", 0.0, Range::non_negative(), "Pa", "smallest pressure used in the inertia number");
     s.finish();
   }
@@ -637,6 +642,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     // Means over the model (area-weighted Gauss points): the homogeneous element tests.
     Vec4 ms = Vec4::Zero(), me = Vec4::Zero();
     double area = 0, imax = 0, umax = 0;
+    int loose = 0;  // points whose converged RVE was accepted by solve.accept_unbalanced
     for (int e = 0; e < model->n_elements(); ++e)
       for (int g = 0; g < model->ngp(); ++g) {
         const auto q = static_cast<std::size_t>(e) * model->ngp() + g;
@@ -647,6 +653,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
         if (mat->has(q)) {
           imax = std::max(imax, mat->converged_info(q).inertia);
           umax = std::max(umax, mat->converged_info(q).unbalanced);
+          loose += mat->converged_info(q).loose;
         }
       }
     ms /= area;
@@ -655,6 +662,7 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
     out.series("mean_exx", me[0]); out.series("mean_eyy", me[1]); out.series("mean_exy", me[2]);
     out.series("rve_max_inertia", imax);
     out.series("rve_max_unbalanced", umax);
+    out.series("rve_loose_points", loose);
     out.series("rve_solves", static_cast<double>(mat->solves()));
     out.series("rve_dem_steps", static_cast<double>(mat->dem_steps()));
     out.series("rve_predictions", static_cast<double>(mat->predictions()));

@@ -76,7 +76,7 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) info.push_back(in.tangent(a, b));
         info.insert(info.end(), {in.coordination, in.broken_fraction, in.unbalanced, in.inertia,
-                                 static_cast<double>(in.steps), in.ok ? 1.0 : 0.0});
+                                 static_cast<double>(in.steps), in.ok ? (in.loose ? 2.0 : 1.0) : 0.0});
       } else {
         cell.insert(cell.end(), 4, 0.0);
         broken.push_back(0);
@@ -200,7 +200,7 @@ CheckpointCounters read_checkpoint(const std::string& path, fem::NewtonSolver& s
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) in.tangent(a, b) = row[3 * a + b];
     in.coordination = row[9]; in.broken_fraction = row[10]; in.unbalanced = row[11]; in.inertia = row[12];
-    in.steps = static_cast<std::int64_t>(row[13]); in.ok = row[14] != 0;
+    in.steps = static_cast<std::int64_t>(row[13]); in.ok = row[14] != 0; in.loose = row[14] == 2;
     material.restore(static_cast<std::int64_t>(k), s, in);
   }
   return counters;

@@ -12,6 +12,7 @@
 //        history_theta_r (M), history_bonded (M)
 //   /checkpoint/rve/cell (np,4), broken_bonds (np), info (np,15)
 //        columns tangent (9, row-major) coordination broken_fraction unbalanced inertia steps ok
+//        (ok: 0 failed, 1 in equilibrium, 2 accepted by solve.accept_unbalanced)
 // Doubles are stored exactly, and the RVEs are rebuilt the way a commit rebuilds them, so
 // a restarted run continues with the same bits as an uninterrupted one.
 #include <string>

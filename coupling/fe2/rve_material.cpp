@@ -161,6 +161,7 @@ Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, R
                         std::int64_t broken_before, std::int64_t bonds) const {
   const auto rep = solve_increment(s, dH, options_.solve, sc);
   info.ok = rep.ok;
+  info.loose = rep.loose;
   info.failure.clear();
   if (!rep.ok) info.failure = "no equilibrium";
   info.unbalanced = rep.unbalanced;

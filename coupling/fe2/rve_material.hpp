@@ -85,6 +85,7 @@ struct RvePointInfo {
   double inertia = 0;           // inertia number of the deformation phase
   std::int64_t steps = 0;       // DEM steps of the solve (deformation + relaxation)
   bool ok = true;
+  bool loose = false;           // accepted by solve.accept_unbalanced (above tol_unbalanced)
   std::string failure;          // why the last update failed (empty if ok)
 };
 

@@ -139,6 +139,8 @@ RveSolveReport solve_increment(dem::DemSystem& s, const Mat2& dH, const RveSolve
   rep.relax_steps = relaxed;
   rep.unbalanced = ub;
   rep.ok = ub <= o.tol_unbalanced;
+  rep.loose = !rep.ok && o.accept_unbalanced > 0 && ub <= o.accept_unbalanced;
+  rep.ok = rep.ok || rep.loose;
   rep.stress = s.stress();
   return rep;
 }

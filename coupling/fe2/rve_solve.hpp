@@ -26,11 +26,18 @@ struct RveSolveOptions {
   double tol_unbalanced = 1e-3;  // mean |F_net| / mean |f_contact| to accept
   int check_interval = 20;       // relaxation steps between two checks
   std::int64_t max_relax_steps = 20000;  // no equilibrium after this many: failure
+  // Fallback (0: off): an RVE still above tol_unbalanced after max_relax_steps is accepted
+  // if its ratio is at most this. Past the limit load a bond-broken RVE at a cavity wall
+  // can hover just above the tolerance whatever the increment (measured: 6.5e-4 against
+  // 1e-4 after 200,000 steps, at increments down to 1e-10 m of the wall), and the
+  // displacement control then halves its increment to nothing.
+  double accept_unbalanced = 0;
   double p_floor = 0;            // pressure used in I when the RVE's own is smaller (Pa)
 };
 
 struct RveSolveReport {
   bool ok = false;
+  bool loose = false;             // accepted by accept_unbalanced, not tol_unbalanced
   Mat2 stress = Mat2::Zero();     // Love-Weber, tension positive
   double inertia = 0;             // inertia number of the deformation phase
   double unbalanced = 0;          // unbalanced force ratio at the end

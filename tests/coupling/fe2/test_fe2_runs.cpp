@@ -485,6 +485,43 @@ TEST(Fe2Runs, NewtonFailureKeepsTheLastConvergedState) {
   EXPECT_EQ(f.read_string_attribute("/meta", "status"), "failed");
 }
 
+// The same unreachable tolerance with the fallback accept_unbalanced: the run goes on and
+// says, step by step, how many converged RVEs are above tol_unbalanced; a fallback below
+// the tolerance is an input error naming the field.
+TEST(Fe2Runs, LooseAcceptanceFinishesTheRunAndCountsTheLoosePoints) {
+  auto j = small_case();
+  j["rve"]["solve"] = {{"tol_unbalanced", 1e-12}, {"max_relax_steps", 20}, {"check_interval", 10},
+                       {"accept_unbalanced", 0.9}};
+  j["static"] = {{"dt", 0.25}, {"dt_min", 0.1}, {"tol_residual", 1e-2}, {"tol_displacement", 1.0}};
+  ASSERT_EQ(run(j, "loose", 1), 0);
+  const auto loose = series("loose", "rve_loose_points");
+  const auto umax = series("loose", "rve_max_unbalanced");
+  ASSERT_EQ(loose.size(), 5u);  // the initial state and 4 steps
+  EXPECT_EQ(loose[0], 0);       // the prepared RVEs are in equilibrium
+  EXPECT_EQ(loose.back(), 8);   // every point after a step
+  EXPECT_GT(umax.back(), 1e-12);
+  EXPECT_LE(umax.back(), 0.9);
+  EXPECT_EQ(series("loose", "time").back(), 1.0);
+  // The flag is part of the checkpointed state: a restart counts the same points.
+  share_prepared_rve("loose", "loose_restart");
+  ASSERT_EQ(run(j, "loose_restart", 1, kDir + "/loose/checkpoint_2.h5"), 0);
+  EXPECT_EQ(last_fields("loose_restart"), last_fields("loose"));
+  const auto again = series("loose_restart", "rve_loose_points");
+  ASSERT_FALSE(again.empty());
+  EXPECT_EQ(again.front(), loose[2]);  // the restart's first record: the checkpoint's state
+  EXPECT_EQ(again.back(), loose.back());
+  auto bad = small_case();
+  bad["rve"]["solve"] = {{"tol_unbalanced", 1e-3}, {"accept_unbalanced", 1e-4}};
+  try {
+    run(bad, "loose_bad", 1);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("rve.solve.accept_unbalanced"), std::string::npos) << m;
+    EXPECT_NE(m.find(">= tol_unbalanced"), std::string::npos) << m;
+  }
+}
+
 TEST(Fe2Runs, RveWithoutEquilibriumIsReportedWithItsGaussPoint) {
   auto j = small_case();
   j["rve"]["solve"] = {{"tol_unbalanced", 1e-12}, {"max_relax_steps", 20}, {"check_interval", 10}};

@@ -10,6 +10,9 @@
 //    along deps negative or above the network's is not learnt; the commit starts over;
 //  - settle: a converged RVE accepted far from rest (loose tolerance) moves when continued
 //    at its fixed cell and becomes the converged state (stress updated); one at rest stays;
+//  - accept_unbalanced: an RVE still above tol_unbalanced after max_relax_steps is accepted
+//    (flagged loose, the same state and stress as the failed solve) when its ratio is at
+//    most accept_unbalanced, and still fails when it is above it;
 //  - solve_mixed_increment (the incremental reference of cases/fe2_biaxial): the yy strain
 //    of every increment is exact, sigma_xx ends within its tolerance of the target, the
 //    RVE is in equilibrium, and the deviator grows under axial compression.
@@ -183,6 +186,44 @@ TEST(Fe2Settle, AStateAcceptedFarFromRestSettlesOneAtRestStays) {
   const Vec4 settled = strict.states[0].stress;
   EXPECT_TRUE(strict.mat->settle(strict.states, 1e-3).empty());
   EXPECT_EQ(strict.states[0].stress, settled);
+}
+
+TEST(Fe2LooseAcceptance, AboveTheToleranceAfterTheLastStepAcceptedOnlyUpToTheFallback) {
+  Mat2 dH;
+  dH << 4e-4, 0.0, 0.0, -1e-3;
+  const RveSnapshot snap = packing_snapshot();
+  const RveModel model = fe2test::packing_model();
+  RveSolveOptions o;
+  o.tol_unbalanced = 1e-12;  // out of reach in 40 relaxation steps
+  o.max_relax_steps = 40;
+  RveScratch sc;
+  auto solve = [&](double accept) {
+    dem::DemSystem s = build_rve(snap, model);
+    o.accept_unbalanced = accept;
+    return solve_increment(s, dH, o, sc);
+  };
+  const auto strict = solve(0);
+  ASSERT_FALSE(strict.ok);
+  EXPECT_FALSE(strict.loose);
+  EXPECT_GT(strict.unbalanced, 1e-12);
+  EXPECT_EQ(strict.relax_steps, 40);
+  // A fallback above the ratio reached: accepted, flagged, the same solve.
+  const auto loose = solve(2 * strict.unbalanced);
+  EXPECT_TRUE(loose.ok);
+  EXPECT_TRUE(loose.loose);
+  EXPECT_EQ(loose.unbalanced, strict.unbalanced);
+  EXPECT_EQ(loose.stress, strict.stress);
+  EXPECT_EQ(loose.relax_steps, strict.relax_steps);
+  // Below it: still a failure.
+  const auto below = solve(0.5 * strict.unbalanced);
+  EXPECT_FALSE(below.ok);
+  EXPECT_FALSE(below.loose);
+  // Within the tolerance the fallback plays no part.
+  o.tol_unbalanced = 1e3;
+  const auto easy = solve(2e3);
+  EXPECT_TRUE(easy.ok);
+  EXPECT_FALSE(easy.loose);
+  EXPECT_EQ(easy.relax_steps, 0);
 }
 
 TEST(Fe2MixedIncrement, ExactAxialStrainHeldLateralStressAndEquilibrium) {
