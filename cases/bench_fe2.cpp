@@ -124,7 +124,7 @@ int bench_fe2(int argc, char** argv) {
     auto mat = std::make_shared<fe2::RveMaterial>(snap, opt);
     fem::AnnulusSpec as;
     as.type = fem::ElementType::Q8;
-    as.r_inner = 0.007; as.r_outer = 0.043; as.n_radial = 20; as.n_angular = 20; as.grading = 4;
+    as.r_inner = 0.007; as.r_outer = 0.043; as.n_radial = 25; as.n_angular = 16; as.grading = 5.71;  // the case file's mesh
     fem::FeModel model(fem::quarter_annulus_mesh(as), fem::Integration::Reduced, {mat});
     fem::Loads loads;
     const auto& m = model.mesh();

@@ -17,7 +17,7 @@
                                                 bonds against the bonds of --initial (default:
                                                 the run's earliest checkpoint)
   fe2_plots.py invariant OUT_DIR [--out DIR] [--output K ...] [--zoom MM] [--points] [--vmax V]
-                         [--spirals ALPHA] [--unwrap]
+                         [--spirals ALPHA] [--unwrap] [--then DIR ...]
                                                 map of the second invariant of strain, per
                                                 element or (--points) per Gauss point;
                                                 --spirals: log spirals from the inner wall
@@ -26,7 +26,7 @@
                                                 45 - phi/2);
                                                 --unwrap: drawn over theta and ln r, where
                                                 those log spirals are straight lines
-  fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...]
+  fe2_plots.py inner     OUT_DIR [--out DIR] [--output K ...] [--then DIR ...]
                                                 radial displacement of the inner wall
                                                 along the circumference
   fe2_plots.py response  OUT_DIR [--out DIR] [--output K ...] [--then DIR ...]
@@ -34,8 +34,10 @@
                                                 (from the case's tables at the load level t)
                                                 against the inner wall's mean radial
                                                 displacement (/series/control_value), the
-                                                outputs K marked; --then: runs restarted
-                                                from OUT_DIR's checkpoints, appended
+                                                outputs K marked
+--then (invariant, inner, response): the folders of runs restarted from OUT_DIR's
+checkpoints (each from the one before), appended; outputs K are numbered as those of one
+uninterrupted run (a restart's output j is its checkpoint's output + j).
 OUT_DIR is the run's output folder (run.h5, rve.h5). Compression is plotted positive
 where said (soil convention); the files store tension positive.
 """
@@ -235,6 +237,48 @@ def chains(a):
     print("wrote", save(fig, a.out, f"fe2_chains_gp{q}_out{k}.png"))
 
 
+class _Outputs:
+    """The field outputs of a run and of the runs restarted from it (--then), numbered as
+    those of one uninterrupted run: a restart's output 0 is its checkpoint's state, the
+    output of the run before it at the same time (the same bits), and its output j follows
+    that one by j (the restart's outputs replace the earlier run's from there on)."""
+
+    def __init__(self, a):
+        self.src = []  # combined output number -> (run.h5 path, output key there)
+        times = []
+        for d in [a.dir] + (a.then or []):
+            path = os.path.join(d, "run.h5")
+            with h5py.File(path, "r") as f:
+                ks = sorted(f["/fields"].keys(), key=int)
+                t = [f[f"/fields/{k}"].attrs["time"] for k in ks]
+            start = len(self.src)
+            if self.src:
+                hits = [i for i, ti in enumerate(times) if ti == t[0]]
+                if not hits:
+                    raise SystemExit(f"--then {d}: its first output (t = {t[0]}) is no output of the run before it")
+                start = hits[-1]
+            self.src = self.src[:start] + [(path, k) for k in ks]
+            times = times[:start] + t
+
+    def keys(self):
+        return [str(k) for k in range(len(self.src))]
+
+    def read(self, k, name):
+        path, key = self._at(k)
+        with h5py.File(path, "r") as f:
+            return f[f"/fields/{key}/{name}"][...]
+
+    def time(self, k):
+        path, key = self._at(k)
+        with h5py.File(path, "r") as f:
+            return f[f"/fields/{key}"].attrs["time"]
+
+    def _at(self, k):
+        if not 0 <= int(k) < len(self.src):
+            raise SystemExit(f"--output {k}: the run has outputs 0 to {len(self.src) - 1}")
+        return self.src[int(k)]
+
+
 def _mesh(f):
     x = f["/mesh/nodes"][...]
     c = f["/mesh/connectivity"][...]
@@ -285,19 +329,20 @@ def _draw_log_spirals(ax, r_int, alpha_deg, r_max_mm, unwrapped):
 
 
 def invariant(a):
+    runs = _Outputs(a)
+    ks = runs.keys()
+    outs = a.output or [ks[len(ks) // 2], ks[-1]]
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         x, c = _mesh(f)
-        ks = sorted(f["/fields"].keys(), key=int)
-        outs = a.output or [ks[len(ks) // 2], ks[-1]]
         if a.points:  # one value per Gauss point (a band one point wide shows)
             if c.shape[1] != 8 or f["/fields/0/strain"].shape[1] != 4:
                 raise SystemExit("invariant --points: Q8 elements with 2x2 Gauss points only")
             cells = _gauss_point_cells(f)
-            fields = [(f[f"/fields/{k}"].attrs["time"], _invariant(f[f"/fields/{k}/strain"][...].reshape(-1, 4)))
-                      for k in map(str, outs)]
-        else:
-            cells = x[c]
-            fields = [(f[f"/fields/{k}"].attrs["time"], f[f"/fields/{k}/cell/strain_invariant"][...]) for k in map(str, outs)]
+    if a.points:
+        fields = [(runs.time(k), _invariant(runs.read(k, "strain").reshape(-1, 4))) for k in outs]
+    else:
+        cells = x[c]
+        fields = [(runs.time(k), runs.read(k, "cell/strain_invariant")) for k in outs]
     r_int = 1e3 * np.hypot(x[:, 0], x[:, 1]).min()
     r_max = a.zoom or 1e3 * np.hypot(x[:, 0], x[:, 1]).max()
     if (a.unwrap or a.spirals is not None) and r_int <= 0:
@@ -342,19 +387,20 @@ def invariant(a):
 
 
 def inner(a):
+    runs = _Outputs(a)
+    ks = runs.keys()
+    outs = a.output or ks[1:][:: max(1, len(ks) // 5)]
     with h5py.File(os.path.join(a.dir, "run.h5"), "r") as f:
         x = f["/mesh/nodes"][...]
         nodes = f["/mesh/node_sets/inner"][...]
-        ks = sorted(f["/fields"].keys(), key=int)
-        outs = a.output or ks[1:][:: max(1, len(ks) // 5)]
-        fig, ax = plt.subplots(figsize=(6, 4))
-        th = np.degrees(np.arctan2(x[nodes, 1], x[nodes, 0]))
-        o = np.argsort(th)
-        for k in map(str, outs):
-            u = f[f"/fields/{k}/displacement"][...]
-            rn = np.hypot(x[nodes, 0], x[nodes, 1])
-            ur = (u[nodes, 0] * x[nodes, 0] + u[nodes, 1] * x[nodes, 1]) / rn
-            ax.plot(th[o], ur[o] * 1e6, "o-", ms=3, label=f"t = {f[f'/fields/{k}'].attrs['time']:.3g}")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    th = np.degrees(np.arctan2(x[nodes, 1], x[nodes, 0]))
+    o = np.argsort(th)
+    rn = np.hypot(x[nodes, 0], x[nodes, 1])
+    for k in outs:
+        u = runs.read(k, "displacement")
+        ur = (u[nodes, 0] * x[nodes, 0] + u[nodes, 1] * x[nodes, 1]) / rn
+        ax.plot(th[o], ur[o] * 1e6, "o-", ms=3, label=f"output {k}, t = {runs.time(k):.4g}")
     ax.set_xlabel(r"angle $\theta$ [deg]")
     ax.set_ylabel(r"inner-wall radial displacement $u_r$ [$\mu$m]")
     ax.legend(fontsize=8)
@@ -394,13 +440,14 @@ def response(a):
         if "control_value" not in f["/series"]:
             raise SystemExit(f"response: {a.dir}/run.h5 has no /series/control_value (a run without static.control)")
         q = f["/series/control_value"][...]
-        marks = [(int(k), f[f"/fields/{k}"].attrs["time"]) for k in map(str, a.output or [])]
     for d in a.then or []:  # runs restarted from this one's checkpoints: their rows follow
         with h5py.File(os.path.join(d, "run.h5"), "r") as f:
             t2, q2 = f["/series/time"][...], f["/series/control_value"][...]
         keep = np.nonzero(t == t2[0])[0]  # the restart's first row is the checkpoint's
         n = keep[-1] if len(keep) else len(t)
         t, q = np.concatenate([t[:n], t2]), np.concatenate([q[:n], q2])
+    runs = _Outputs(a)
+    marks = [(int(k), runs.time(k)) for k in a.output or []]
     p = _pressures(case_text if isinstance(case_text, str) else case_text.decode(), t)
     p0 = p["outer"][0]
     fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -433,7 +480,8 @@ def main():
     ap.add_argument("--vmax", type=float, default=None, help="invariant: top of the colour scale (default: largest value)")
     ap.add_argument("--ref", default=None, help="biaxial: take the dem_* series from this run folder")
     ap.add_argument("--output", nargs="*", default=None)
-    ap.add_argument("--then", nargs="*", default=None, help="response: folders of runs restarted from this one")
+    ap.add_argument("--then", nargs="*", default=None,
+                    help="invariant, inner, response: folders of runs restarted from this one (outputs numbered as one run)")
     ap.add_argument("--checkpoint", default=None, help="chains: take the RVE from this checkpoint")
     ap.add_argument("--initial", default=None, help="chains --checkpoint: bonds of this checkpoint are the initial ones")
     a = ap.parse_args()
