@@ -143,9 +143,14 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
       states[k].stress = voigt4(im.stress);
     }
   }
+  // One workspace per thread, each built by its own thread: its buffers come from that
+  // thread's malloc arena, not interleaved with another thread's (the DEM step writes them
+  // all the time; neighbouring buffers of two threads share cache lines at their ends).
   const int nt = omp_get_max_threads();
-  st.work.assign(nt, build_rve(images_[0].snap, options_.model));
+  st.work.resize(nt);
   st.scratch.assign(nt, RveScratch{});
+#pragma omp parallel for schedule(static, 1) num_threads(nt)
+  for (int t = 0; t < nt; ++t) st.work[t] = build_rve(images_[0].snap, options_.model);
 }
 
 void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePointInfo& info) {
