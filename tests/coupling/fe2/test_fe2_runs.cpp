@@ -412,10 +412,13 @@ TEST(Fe2Runs, IncrementalDemReferenceHoldsTheLateralStress) {
 }
 
 namespace {
+// The message of the error of type E the run stops with; "" when it runs through (the
+// checks on the message then fail). An error of another type leaves the test (it fails).
+template <class E = std::exception>
 std::string error_of(const core::Json& j, const std::string& name) {
   try {
     run(j, name, 1);
-  } catch (const std::exception& e) {
+  } catch (const E& e) {
     return e.what();
   }
   return "";
@@ -427,14 +430,9 @@ TEST(Fe2Runs, MissingRveFileIsAnInputErrorNamingTheField) {
   j["rve"].erase("generate");
   j["rve"]["source"] = "file";
   j["rve"]["file"] = "no_such_packing.h5";
-  try {
-    run(j, "bad_missing", 1);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("$.rve.file"), std::string::npos) << m;
-    EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
-  }
+  const auto m = error_of<InputError>(j, "bad_missing");
+  EXPECT_NE(m.find("$.rve.file"), std::string::npos) << m;
+  EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
 }
 
 TEST(Fe2Runs, NotAPackingAndNotPeriodicAreInputErrors) {
@@ -472,14 +470,9 @@ TEST(Fe2Runs, NewtonFailureKeepsTheLastConvergedState) {
   j["boundary"][3]["value"] = -2e-4;  // 2% axial strain in one step ...
   j["static"] = {{"dt", 1.0}, {"dt_min", 0.5}, {"max_iterations", 1}, {"tol_residual", 1e-9},
                  {"tol_displacement", 1e-9}};  // ... with one iteration allowed and no cut
-  try {
-    run(j, "bad_newton", 1);
-    FAIL() << "no error";
-  } catch (const RunError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("no convergence"), std::string::npos) << m;
-    EXPECT_NE(m.find("last converged state"), std::string::npos) << m;
-  }
+  const auto m = error_of<RunError>(j, "bad_newton");
+  EXPECT_NE(m.find("no convergence"), std::string::npos) << m;
+  EXPECT_NE(m.find("last converged state"), std::string::npos) << m;
   EXPECT_TRUE(fs::exists(kDir + "/bad_newton/checkpoint_last.h5"));
   core::H5File f(kDir + "/bad_newton/run.h5", core::H5File::Mode::Read);
   EXPECT_EQ(f.read_string_attribute("/meta", "status"), "failed");
@@ -512,25 +505,15 @@ TEST(Fe2Runs, LooseAcceptanceFinishesTheRunAndCountsTheLoosePoints) {
   EXPECT_EQ(again.back(), loose.back());
   auto bad = small_case();
   bad["rve"]["solve"] = {{"tol_unbalanced", 1e-3}, {"accept_unbalanced", 1e-4}};
-  try {
-    run(bad, "loose_bad", 1);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("rve.solve.accept_unbalanced"), std::string::npos) << m;
-    EXPECT_NE(m.find(">= tol_unbalanced"), std::string::npos) << m;
-  }
+  const auto m = error_of<InputError>(bad, "loose_bad");
+  EXPECT_NE(m.find("rve.solve.accept_unbalanced"), std::string::npos) << m;
+  EXPECT_NE(m.find(">= tol_unbalanced"), std::string::npos) << m;
 }
 
 TEST(Fe2Runs, RveWithoutEquilibriumIsReportedWithItsGaussPoint) {
   auto j = small_case();
   j["rve"]["solve"] = {{"tol_unbalanced", 1e-12}, {"max_relax_steps", 20}, {"check_interval", 10}};
   j["static"] = {{"dt", 0.5}, {"dt_min", 0.3}};
-  try {
-    run(j, "bad_rve", 1);
-    FAIL() << "no error";
-  } catch (const RunError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("RVE at element 0, Gauss point 0 did not reach equilibrium"), std::string::npos) << m;
-  }
+  const auto m = error_of<RunError>(j, "bad_rve");
+  EXPECT_NE(m.find("RVE at element 0, Gauss point 0 did not reach equilibrium"), std::string::npos) << m;
 }
