@@ -8,14 +8,16 @@ foreach(sig INT TERM)
   add_test(NAME DemInterruptBySIG${sig}KeepsOutputValid
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:fdem>
             ${PROJECT_SOURCE_DIR}/cases/dem_settle/case.json ${sig})
-  set_tests_properties(DemInterruptBySIG${sig}KeepsOutputValid PROPERTIES LABELS unit TIMEOUT 120)
+  set_tests_properties(DemInterruptBySIG${sig}KeepsOutputValid PROPERTIES LABELS unit TIMEOUT 120
+                       ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
 endforeach()
 
 # Bad input through the `fdem` program: exit code 1, the file and the place named.
 add_test(NAME FdemRunInputErrorsExitWith1
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_errors_test.sh $<TARGET_FILE:fdem>
           ${PROJECT_SOURCE_DIR}/cases/dem_settle/case.json)
-set_tests_properties(FdemRunInputErrorsExitWith1 PROPERTIES LABELS unit TIMEOUT 60)
+set_tests_properties(FdemRunInputErrorsExitWith1 PROPERTIES LABELS unit TIMEOUT 60
+                     ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
 
 # The pictures of the FE² READMEs: scripts/fe2_plots.py on the reduced hollow cylinder
 # (/usr/bin/python3 with Debian's h5py, numpy and matplotlib, installed by scripts/setup.sh).
@@ -23,7 +25,7 @@ add_test(NAME Fe2Plots.ReducedHollowCylinderPictures
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test_fe2_plots.sh $<TARGET_FILE:fdem>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/fe2_plots)
 set_tests_properties(Fe2Plots.ReducedHollowCylinderPictures PROPERTIES LABELS unit TIMEOUT 300
-                     ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+                     ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
 
 # ParaView opens the output (pvpython, headless under Xvfb) and scripts/paraview_view.py
 # draws it (Debian packages paraview, python3-paraview, xvfb, ffmpeg from scripts/setup.sh).
@@ -31,7 +33,7 @@ add_test(NAME ParaView.OpensSurfaceRunAndDrawsDisksAsCircles
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test_paraview_view.sh $<TARGET_FILE:fdem>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/paraview_view)
 set_tests_properties(ParaView.OpensSurfaceRunAndDrawsDisksAsCircles PROPERTIES LABELS unit
-                     TIMEOUT 600 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+                     TIMEOUT 600 ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
 # Faults injected into a running `fdem` (docs/reliability.md): SIGTERM and SIGKILL mid-run
 # (the output stays readable; --restart from the checkpoint ends with the uninterrupted
 # run's output, bit for bit) and a file-size limit as a full disk (exit 2, a clear message,
@@ -41,7 +43,7 @@ foreach(fault sigterm sigkill fsize)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:fdem>
             ${CMAKE_CURRENT_SOURCE_DIR}/fault_settle.json ${fault})
   set_tests_properties(FdemFault.${fault} PROPERTIES LABELS unit TIMEOUT 180
-                       ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+                       ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
 endforeach()
 # The sweep of cases/column_collapse over the aspect ratio (0.5 ... 8, about 2000 disks each,
 # several minutes): every deposit at rest, the runout against the published laws

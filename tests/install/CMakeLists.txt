@@ -5,4 +5,4 @@ add_test(NAME Install.OutsideProjectBuildsAgainstThePackage
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${PROJECT_BINARY_DIR}/test_out/install
                  ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(Install.OutsideProjectBuildsAgainstThePackage PROPERTIES LABELS unit
-                     TIMEOUT 300)
+                     TIMEOUT 300 ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
