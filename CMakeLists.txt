@@ -18,6 +18,13 @@ option(FDEM_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; docs/reliabi
 option(FDEM_NATIVE "Tune for the build machine (-march=native)" ON)
 option(FDEM_TESTS "Build the test suite" ON)
 option(FDEM_WERROR "Treat compiler warnings as errors (CI)" OFF)
+# FE² over MPI (docs/building.md): on whenever an MPI for C++ is found (OpenMPI from
+# scripts/setup.sh); OFF builds the one-rank fdem (core/mpi_context.cpp without MPI).
+find_package(MPI QUIET COMPONENTS CXX)
+option(FDEM_MPI "Distribute the FE² RVEs over MPI ranks (mpirun -np N fdem run ...)" ${MPI_CXX_FOUND})
+if(FDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(FDEM_WERROR)

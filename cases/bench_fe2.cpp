@@ -5,6 +5,10 @@
 //   newton_iteration_s  one Newton iteration (RVE updates + tangent + linear solve) on the
 //                       full hollow-cylinder mesh (400 Q8, 1600 RVEs) with N threads
 //   identical_1_vs_N_threads  yes if every stress has the same bits
+// Under `mpirun -np R` (docs/user_guide.md) the RVEs are spread over the R ranks
+// (fe2_distribution.hpp), each with N threads: rve_solves_per_s and newton_iteration_s are
+// then those of R ranks x N threads, rve_solves_per_s_1_thread of 1 rank x 1 thread, and
+// identical_1_vs_N_threads compares 1 x 1 with R x N; rank 0 prints.
 // The RVE is the hollow-cylinder case's (cases/fe2_hollow_cylinder), prepared once and
 // cached in out/bench_fe2/.
 #include <omp.h>
@@ -12,10 +16,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
+#include "core/mpi_context.hpp"
+#include "coupling/fe2/fe2_distribution.hpp"
 #include "coupling/fe2/rve_material.hpp"
 #include "coupling/fe2/rve_preparation.hpp"
 #include "dem/dem_state_io.hpp"
@@ -71,6 +78,8 @@ int bench_fe2(int argc, char** argv) {
   }
   if (threads < 1 || rves < 4) throw InputError("fdem bench fe2: --threads >= 1 and --rves >= 4");
   // --- the RVE: 400 disks, compacted to 100 kPa, mu = 0.5, bonded ---
+  const bool root = core::mpi::root();
+  const int ranks = core::mpi::size();
   fs::create_directories("out/bench_fe2");
   const std::string cache =
       "out/bench_fe2/rve_400_v" + std::to_string(dem::kDemStateFormatVersion) + ".h5";
@@ -84,17 +93,19 @@ int bench_fe2(int argc, char** argv) {
   probe.add(1, Vec2(0, 0), spec.radius_min, dem::disk_mass(spec.density, spec.radius_min));
   fe2::RveMaterialOptions opt = bench_options(probe);
   opt.model.skin = 0.4 * 0.5 * (spec.radius_min + spec.radius_max);
-  if (!fs::exists(cache)) {
+  core::mpi::on_root([&] {
+    if (fs::exists(cache)) return;
     std::fprintf(stderr, "preparing a 400-disk RVE -> %s\n", cache.c_str());
     auto s = fe2::prepare_random_rve(spec, opt.model);
     dem::save_packing(s, cache);
-  }
+  });
   auto rve = fe2::load_rve_file(cache, opt.model, cache);
   const auto snap = fe2::initial_snapshot(rve, 1e-4, 200000);
-  std::printf("disks=%zu\n", snap.particles.size());
+  if (root) std::printf("disks=%zu\nranks=%d\n", snap.particles.size(), ranks);
 
   // --- RVE solves: a Q8 patch under a homogeneous strain increment ---
-  auto solves = [&](int nt, std::vector<fem::Vec4>& stress) {
+  // nt threads, on every rank (spread) or on rank 0 alone.
+  auto solves = [&](int nt, std::vector<fem::Vec4>& stress, bool spread) {
     omp_set_num_threads(nt);
     auto mat = std::make_shared<fe2::RveMaterial>(snap, opt);
     fem::RectangleSpec rs;
@@ -104,6 +115,8 @@ int bench_fe2(int argc, char** argv) {
     fem::FeModel model(fem::rectangle_mesh(rs), fem::Integration::Reduced, {mat});
     std::vector<fem::MaterialState> conv(model.n_points()), trial(model.n_points());
     mat->attach(model, conv);
+    std::unique_ptr<fe2::Fe2Distribution> dist;
+    if (spread && ranks > 1) dist = std::make_unique<fe2::Fe2Distribution>(*mat, model);
     std::vector<double> du(model.n_dofs()), f(model.n_dofs());
     for (int n = 0; n < model.n_nodes(); ++n) {  // eps_xx = 3e-5, eps_yy = -1e-4
       du[2 * n] = 3e-5 * model.mesh().nodes[n].x();
@@ -111,22 +124,25 @@ int bench_fe2(int argc, char** argv) {
     }
     std::vector<Mat3> tangents(model.n_points());
     fem::ElementBuffer buf;
+    core::mpi::barrier();
     const auto t0 = Clock::now();
     const int failed = fem::internal_force(model, du, conv, trial, f, buf, tangents);
     const double t = seconds(t0);
     stress.clear();
     for (const auto& s : trial) stress.push_back(s.stress);
-    if (failed) std::printf("failed_rves=%d\n", failed);
+    if (failed && root) std::printf("failed_rves=%d\n", failed);
     return model.n_points() / t;
   };
   std::vector<fem::Vec4> s1, sn;
-  const double r1 = solves(1, s1);
-  const double rn = solves(threads, sn);
+  const double r1 = root ? solves(1, s1, false) : 0;  // 1 rank x 1 thread
+  const double rn = solves(threads, sn, true);
   bool same = s1.size() == sn.size();
   for (std::size_t k = 0; same && k < s1.size(); ++k) same = s1[k] == sn[k];
-  std::printf(
-      "rves=%d\nthreads=%d\nrve_solves_per_s_1_thread=%.4g\nrve_solves_per_s=%.4g\nspeedup=%.3f\n",
-      rves, threads, r1, rn, rn / r1);
+  if (root)
+    std::printf(
+        "rves=%d\nthreads=%d\nrve_solves_per_s_1_thread=%.4g\nrve_solves_per_s=%.4g\nspeedup=%."
+        "3f\n",
+        rves, threads, r1, rn, rn / r1);
 
   // --- one Newton iteration on the full hollow-cylinder mesh ---
   if (cylinder) {
@@ -156,6 +172,9 @@ int bench_fe2(int argc, char** argv) {
     no.dt_min = 0.99;
     fem::NewtonSolver solver(model, loads, no);
     mat->attach(model, solver.initial_states());
+    std::unique_ptr<fe2::Fe2Distribution> dist;
+    if (ranks > 1) dist = std::make_unique<fe2::Fe2Distribution>(*mat, model);
+    core::mpi::barrier();
     const auto t0 = Clock::now();
     const auto before = mat->solves();
     try {
@@ -164,11 +183,12 @@ int bench_fe2(int argc, char** argv) {
       // expected: one iteration is not convergence; the timing is what we want
     }
     const double t = seconds(t0);
-    const auto n = mat->solves() - before;
-    std::printf("cylinder_rves=%d\ncylinder_rve_solves=%lld\nnewton_iteration_s=%.4g\n",
-                model.n_points(), static_cast<long long>(n), t);
+    const auto n = core::mpi::sum(mat->solves() - before);  // each rank counts its own
+    if (root)
+      std::printf("cylinder_rves=%d\ncylinder_rve_solves=%lld\nnewton_iteration_s=%.4g\n",
+                  model.n_points(), static_cast<long long>(n), t);
   }
-  std::printf("identical_1_vs_N_threads=%s\n", same ? "yes" : "no");
+  if (root) std::printf("identical_1_vs_N_threads=%s\n", same ? "yes" : "no");
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "core/interrupt.hpp"
+#include "core/mpi_context.hpp"
 
 namespace {
 
@@ -32,7 +33,9 @@ const char* kHelp =
     "  fdem bench fe2 [--threads N]                             FE2 RVE solves\n"
     "  fdem describe [dem|fem|surface|bridging|fe2|all]   Prints every case-file parameter "
     "(markdown)\n"
-    "  fdem --help | fdem run --help | fdem bench --help\n";
+    "  fdem --help | fdem run --help | fdem bench --help\n"
+    "FE2 runs and `fdem bench fe2` also run on several MPI ranks:\n"
+    "  mpirun -np N fdem run CASE.json --threads T   (docs/user_guide.md)\n";
 
 const char* kRunHelp =
     "usage: fdem run CASE.json [--out DIR] [--threads N] [--restart FILE] [--quiet]\n"
@@ -105,6 +108,13 @@ int run(int argc, char** argv) {
   if (o.out_dir.empty())
     o.out_dir = "out/" + std::filesystem::path(o.case_path).parent_path().filename().string();
   const std::string kind = case_kind(root, o);
+  if (fdem::core::mpi::size() > 1 && kind != "fe2")
+    throw fdem::InputError(o.case_path + " is a " + kind +
+                           " run, which runs on one MPI rank (got " +
+                           std::to_string(fdem::core::mpi::size()) +
+                           "); only FE2 runs (a case with an \"rve\" section) are distributed "
+                           "over ranks; start it without mpirun or with mpirun -np 1");
+  if (!fdem::core::mpi::root()) o.progress = false;  // rank 0 reports
   omp_set_num_threads(o.threads);
   fdem::core::install_interrupt_handler();
   try {
@@ -124,9 +134,13 @@ int describe(int argc, char** argv) {
   return 0;
 }
 
-}  // namespace
+// The message of an error every rank meets together (bad input, a failed run of the
+// replicated FE² solver): printed once, by rank 0.
+void report(const char* what, const char* message) {
+  if (fdem::core::mpi::root()) std::fprintf(stderr, "fdem: %s: %s\n", what, message);
+}
 
-int main(int argc, char** argv) {
+int run_main(int argc, char** argv) {
   try {
     if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
       std::fputs(kHelp, stdout);
@@ -137,6 +151,10 @@ int main(int argc, char** argv) {
     if (cmd == "describe") return describe(argc - 2, argv + 2);
     if (cmd == "bench") {
       const std::string what = argc > 2 ? argv[2] : "--help";
+      if (fdem::core::mpi::size() > 1 && what != "fe2")
+        throw fdem::InputError("fdem bench " + what + " runs on one MPI rank (got " +
+                               std::to_string(fdem::core::mpi::size()) +
+                               "); only `fdem bench fe2` is distributed over ranks");
       if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
       if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
       if (what == "surface") return fdem::cases::bench_surface(argc - 3, argv + 3);
@@ -147,17 +165,31 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fdem: unknown command '%s'\n%s", cmd.c_str(), kHelp);
     return 1;
   } catch (const fdem::InputError& e) {
-    std::fprintf(stderr, "fdem: error: %s\n", e.what());
+    report("error", e.what());
     return 1;
   } catch (const fdem::RunError& e) {
-    std::fprintf(stderr, "fdem: run failed: %s\n", e.what());
+    report("run failed", e.what());
     if (fdem::core::H5File::any_close_failed()) {  // a full disk: HDF5's exit handler crashes
       std::fflush(nullptr);
       std::_Exit(2);
     }
     return 2;
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const fdem::core::mpi::Session mpi(&argc, &argv);
+  try {
+    return run_main(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fdem: error: %s\n", e.what());
-    return 2;
+    // Met by one rank only (the others would wait for it at their next collective).
+    if (fdem::core::mpi::size() == 1) {
+      std::fprintf(stderr, "fdem: error: %s\n", e.what());
+      return 2;
+    }
+    std::fprintf(stderr, "fdem: error on rank %d of %d: %s\n", fdem::core::mpi::rank(),
+                 fdem::core::mpi::size(), e.what());
+    fdem::core::mpi::abort(2);
   }
 }

@@ -21,6 +21,7 @@
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/mpi_context.hpp"
 #include "coupling/fe2/fe2_restart.hpp"
 #include "coupling/fe2/fe2_run.hpp"
 #include "coupling/fe2/rve_material.hpp"
@@ -52,6 +53,7 @@ struct Fe2Spec {
   int every = 1, checkpoint_every = 0;
   std::vector<fe2::RvePoint> rve_points;
   std::string where_points;
+  double balance_tolerance = 0.1;  // parallel.balance_tolerance (MPI ranks)
 };
 
 // The case-file names of the tangents, in the order of the choice.
@@ -330,6 +332,16 @@ Fe2Spec read_case(Section& root, std::span<const MaterialModel> extra) {
                                    " (an RVE stress carries its relaxation error)");
   }
   {
+    Section p = root.child("parallel", false,
+                           "the RVEs over MPI ranks (mpirun -np N fdem run; docs/user_guide.md)");
+    c.balance_tolerance = p.real(
+        "balance_tolerance", 0.1, Range::closed(0, 100), "",
+        "re-balance the RVEs between load steps when the busiest rank's RVE wall time of the "
+        "step exceeds the mean by more than this fraction (0: at every step); results do not "
+        "depend on it");
+    p.finish();
+  }
+  {
     Section s = root.child("output", false, "what to write");
     c.every = static_cast<int>(s.integer("every", 1, Range::closed(1, 1e9),
                                          "write fields every this many steps (and the last)"));
@@ -365,7 +377,11 @@ std::shared_ptr<fe2::RveMaterial> make_material(
   if (source.kind == fe2::RveSourceKind::File && !fs::path(source.file).is_absolute())
     source.file = (case_dir / source.file).string();
   fe2::RveModel& rm = c.rve.model;
-  const auto snaps = fe2::prepare_rves(source, rm, opts.out_dir, opts.case_path + ": $.rve", log);
+  // Over MPI ranks, rank 0 prepares (and caches) the RVEs first, the others then read them.
+  std::vector<fe2::RveSnapshot> snaps;
+  core::mpi::root_first([&] {
+    snaps = fe2::prepare_rves(source, rm, opts.out_dir, opts.case_path + ": $.rve", log);
+  });
   const fe2::RveSnapshot& snap = snaps.front();
   auto mat = std::make_shared<fe2::RveMaterial>(snaps, c.rve);
   const Mat2 s0 = mat->initial_stress();
@@ -420,6 +436,7 @@ fe2::Fe2RunOptions run_options(const Fe2Spec& c, const RunOptions& opts, const s
   o.rve_points = c.rve_points;
   o.settle = c.settle;
   o.dem_reference = c.ref;
+  o.balance_tolerance = c.balance_tolerance;
   return o;
 }
 
@@ -474,16 +491,19 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   no.t_end = c.t_end;
   apply_control(c.control, model->mesh(), no);
   NewtonSolver solver(*model, loads, no);
-  if (c.log_iterations)
+  if (c.log_iterations && core::mpi::root())
     solver.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   mat->attach(*model, solver.initial_states());
   fe2::CheckpointCounters from;
   if (!opts.restart.empty())
     from = fe2::restart_from(opts.restart, solver, *mat, opts.case_path + ": --restart", log);
-  std::fprintf(
-      stderr, "[%s] %s: %d %s elements, %d Gauss points (RVEs), %s tangent, %d thread(s)\n",
-      label.c_str(), c.title.c_str(), model->n_elements(), model->mesh().type_names().c_str(),
-      model->n_points(), tangent_name(c.rve.tangent), omp_get_max_threads());
+  if (core::mpi::root())
+    std::fprintf(
+        stderr, "[%s] %s: %d %s elements, %d Gauss points (RVEs), %s tangent, %d thread(s)%s\n",
+        label.c_str(), c.title.c_str(), model->n_elements(), model->mesh().type_names().c_str(),
+        model->n_points(), tangent_name(c.rve.tangent), omp_get_max_threads(),
+        core::mpi::size() > 1 ? (" x " + std::to_string(core::mpi::size()) + " MPI ranks").c_str()
+                              : "");
 
   // --- solve and output ---
   fe2::Fe2RunOptions ro = run_options(c, opts, label);

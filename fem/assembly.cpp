@@ -53,15 +53,21 @@ int internal_force(const FeModel& m, std::span<const double> du,
   // loop below then only reads the responses. Each point writes its own slot: the
   // results do not depend on the schedule or the number of threads.
   const bool expensive = !m.costly_materials().empty();
+  // Spread over processes (point_exchange.hpp): the points of this one, then the others'.
   if (expensive) {
     const int np = m.n_points();
     buf.responses.resize(np);
+    const PointExchange* px = nullptr;
+    for (const CostlyMaterial* c : m.costly_materials())
+      if (c->exchange()) px = c->exchange();
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < np; ++k) {
+      if (px && !px->computes(k)) continue;
       const int e = m.point_element(k), g = k - m.first_point(e);
       buf.responses[k] =
           m.material(e).update(displacement_gradient(m, du, e, g), conv[k], trial[k], want);
     }
+    if (px) px->exchange(buf.responses, trial, want);
   }
 #pragma omp parallel for schedule(static) reduction(+ : failed) if (ne > kParallelElements)
   for (int e = 0; e < ne; ++e) {

@@ -5,6 +5,7 @@
 // parallel with a dynamic schedule, and the Newton solver uses the hooks below to spend
 // fewer of these updates. Ordinary materials implement only fem::Material.
 #include "fem/material.hpp"
+#include "fem/point_exchange.hpp"
 
 namespace fdem::fem {
 
@@ -22,6 +23,8 @@ class CostlyMaterial : public Material {
   // increment may reuse it); then the residual is checked again.
   virtual bool predicted() const = 0;
   virtual void set_exact(bool on) const = 0;
+  // Updates spread over processes (point_exchange.hpp); nullptr: this process computes all.
+  virtual const PointExchange* exchange() const { return nullptr; }
 };
 
 }  // namespace fdem::fem

@@ -10,9 +10,11 @@ build="${1:-$root/build}"
 # Build: compiler, CMake, libraries. Tests: GoogleTest, Python with h5py/numpy/matplotlib
 # (the pictures test), gmsh (a test meshes a slope with it). CI: clang-format
 # (scripts/check_format.sh). ParaView tests: pvpython, Xvfb and ffmpeg (scripts/paraview_view.py).
+# FE² over MPI ranks (FDEM_MPI, docs/building.md): OpenMPI; HDF5 stays the serial libhdf5-dev.
 packages=(g++ cmake make git pkg-config libeigen3-dev libcgal-dev libhdf5-dev libgtest-dev
           nlohmann-json3-dev python3-h5py python3-numpy python3-matplotlib clang-format
-          gmsh paraview python3-paraview xvfb xauth ffmpeg)
+          gmsh paraview python3-paraview xvfb xauth ffmpeg
+          openmpi-bin libopenmpi-dev)
 # Fuzzing (-DFDEM_FUZZ=ON, docs/reliability.md): clang with libFuzzer and its OpenMP runtime.
 [[ "${FDEM_CMAKE_OPTIONS:-}" == *FDEM_FUZZ=ON* ]] && packages+=(clang libclang-rt-dev libomp-dev)
 missing=()

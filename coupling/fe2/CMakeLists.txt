@@ -14,5 +14,7 @@ fdem_library(fe2
   fe2_restart.cpp
   fe2_settle.cpp
   fe2_output.cpp
+  fe2_distribution.cpp
+  rve_message.cpp
   fe2_run.cpp)
 target_link_libraries(fdem_fe2 PUBLIC fdem_dem fdem_fem)

@@ -12,7 +12,7 @@ namespace fdem::fe2 {
 namespace {
 // The layout of /checkpoint outside the RVE states (those carry dem::kDemStateFormatVersion).
 constexpr std::int64_t kCheckpointFormatVersion = 1;
-constexpr int kInfoCols = 15;
+constexpr int kInfoCols = kCheckpointInfoColumns;
 
 // A count stored as a double (an attribute, a dataset value), as an integer: a negative,
 // fractional, non-finite or absurd value (a damaged file) is an InputError naming it, not
@@ -69,20 +69,6 @@ void restore_solver(const core::H5File& f, fem::NewtonSolver& solver, std::size_
   solver.restore_control(control[0], control[1]);
 }
 
-RvePointInfo point_info(const double* row) {
-  RvePointInfo in;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) in.tangent(a, b) = row[3 * a + b];
-  in.coordination = row[9];
-  in.broken_fraction = row[10];
-  in.unbalanced = row[11];
-  in.inertia = row[12];
-  in.steps = static_cast<std::int64_t>(row[13]);
-  in.ok = row[14] != 0;
-  in.loose = row[14] == 2;
-  return in;
-}
-
 void restore_rves(const core::H5File& f, RveMaterial& material, std::size_t np,
                   dem::Unversioned unversioned) {
   auto rves = dem::read_dem_states(f, "/checkpoint/rve", unversioned);
@@ -101,11 +87,36 @@ void restore_rves(const core::H5File& f, RveMaterial& material, std::size_t np,
     s.h = rves[k].h;
     s.history = std::move(rves[k].history);
     s.broken_bonds = broken[k];
-    material.restore(static_cast<std::int64_t>(k), s, point_info(&info[k * kInfoCols]));
+    material.restore(static_cast<std::int64_t>(k), s, checkpoint_point_info(&info[k * kInfoCols]));
   }
 }
 
 }  // namespace
+
+void checkpoint_info_row(const RvePointInfo& in, double* row) {
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) row[3 * a + b] = in.tangent(a, b);
+  row[9] = in.coordination;
+  row[10] = in.broken_fraction;
+  row[11] = in.unbalanced;
+  row[12] = in.inertia;
+  row[13] = static_cast<double>(in.steps);
+  row[14] = in.ok ? (in.loose ? 2.0 : 1.0) : 0.0;
+}
+
+RvePointInfo checkpoint_point_info(const double* row) {
+  RvePointInfo in;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) in.tangent(a, b) = row[3 * a + b];
+  in.coordination = row[9];
+  in.broken_fraction = row[10];
+  in.unbalanced = row[11];
+  in.inertia = row[12];
+  in.steps = static_cast<std::int64_t>(row[13]);
+  in.ok = row[14] != 0;
+  in.loose = row[14] == 2;
+  return in;
+}
 
 void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
                       const RveMaterial& material, const CheckpointCounters& counters) {
@@ -163,12 +174,9 @@ void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
       const RveSnapshot s = material.converged_snapshot(k);
       rves.add(s.particles, s.h, s.history);
       broken.push_back(s.broken_bonds);
-      const RvePointInfo& in = material.converged_info(k);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) info.push_back(in.tangent(a, b));
-      info.insert(info.end(),
-                  {in.coordination, in.broken_fraction, in.unbalanced, in.inertia,
-                   static_cast<double>(in.steps), in.ok ? (in.loose ? 2.0 : 1.0) : 0.0});
+      double row[kInfoCols];
+      checkpoint_info_row(material.converged_info(k), row);
+      info.insert(info.end(), row, row + kInfoCols);
     }
     rves.write(f, "/checkpoint/rve");
     f.write("/checkpoint/rve/broken_bonds", broken, {np});

@@ -31,6 +31,12 @@ struct CheckpointCounters {
   int settle_events = 0;  // RveMaterial::settle events of the run (rve.settle.max_events)
 };
 
+// The info row of a Gauss point (/checkpoint/rve/info) and back: also the form in which
+// infos travel between MPI ranks (rve_message.hpp).
+inline constexpr int kCheckpointInfoColumns = 15;
+void checkpoint_info_row(const RvePointInfo& in, double* row);
+RvePointInfo checkpoint_point_info(const double* row);
+
 void write_checkpoint(const std::string& path, const fem::NewtonSolver& solver,
                       const RveMaterial& material, const CheckpointCounters& counters);
 // Restores the solver and the material (attached to the same model); returns the

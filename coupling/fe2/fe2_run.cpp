@@ -4,21 +4,25 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/interrupt.hpp"
+#include "core/mpi_context.hpp"
 #include "core/progress.hpp"
+#include "coupling/fe2/fe2_distribution.hpp"
 #include "coupling/fe2/fe2_restart.hpp"
 
 namespace fdem::fe2 {
 namespace {
 namespace fs = std::filesystem;
 
-// A log message on stderr (with progress on).
+// A log message on stderr (with progress on; rank 0 of several).
 void log_line(const Fe2RunOptions& o, const std::string& m) {
-  if (o.progress) std::fprintf(stderr, "[%s] %s\n", o.label.c_str(), m.c_str());
+  if (o.progress && core::mpi::root())
+    std::fprintf(stderr, "[%s] %s\n", o.label.c_str(), m.c_str());
 }
 
 // The RVEs whose last update failed (the first five), for the message of a failed run.
@@ -49,17 +53,41 @@ class Fe2Run {
         newton_(newton),
         o_(o),
         step_(from.step),
-        settles_(from.settle_events),
-        out_(o.out_dir, solver.model(), material, o.rve_points, o.case_path, o.case_text,
-             omp_get_max_threads()) {}
+        settles_(from.settle_events) {
+    // Over MPI ranks: rank 0 writes the output (fe2_distribution.hpp).
+    if (core::mpi::size() > 1)
+      dist_ = std::make_unique<Fe2Distribution>(mat_, solver.model(), o.balance_tolerance);
+    core::mpi::on_root([&] {
+      out_ = std::make_unique<Fe2Output>(o.out_dir, solver.model(), material, o.rve_points,
+                                         o.case_path, o.case_text, omp_get_max_threads());
+    });
+    for (const auto& p : o.rve_points)
+      rve_slots_.push_back(solver.model().first_point(p.element) + p.point);
+  }
   int run();
 
  private:
   void record(const fem::NewtonStepReport& r) {
-    out_.record(solver_, r, settles_, shortcut_error_, !newton_.control_weights.empty());
+    on_out([&] {
+      out_->record(solver_, r, settles_, shortcut_error_, !newton_.control_weights.empty());
+    });
+  }
+  // Output (rank 0 only; a failure there stops every rank).
+  template <class F>
+  void on_out(F&& fn) {
+    core::mpi::on_root([&] { fn(); });
+  }
+  void snapshot() {
+    if (dist_) dist_->gather_to_root(&rve_slots_, true);
+    on_out([&] { out_->snapshot(solver_); });
+    if (dist_) dist_->release_gathered();
   }
   void checkpoint(const std::string& name) {
-    write_checkpoint((fs::path(o_.out_dir) / name).string(), solver_, mat_, {step_, settles_});
+    if (dist_) dist_->gather_to_root(nullptr, false);
+    on_out([&] {
+      write_checkpoint((fs::path(o_.out_dir) / name).string(), solver_, mat_, {step_, settles_});
+    });
+    if (dist_) dist_->release_gathered();
   }
   bool step();
   bool settle();
@@ -74,23 +102,28 @@ class Fe2Run {
   long long step_;
   int settles_;                // settle events so far (settle.max_events), continued by a restart
   double shortcut_error_ = 0;  // largest deviation of a confirmed prediction, last step
-  Fe2Output out_;
+  bool interrupt_ = false;     // some rank was interrupted (checked after each step)
+  std::unique_ptr<Fe2Distribution> dist_;  // over MPI ranks only
+  std::unique_ptr<Fe2Output> out_;         // rank 0 only
+  std::vector<std::int64_t> rve_slots_;    // of o.rve_points
 };
 
 int Fe2Run::run() {
   // The pure-DEM reference first: it is a property of the RVE, and a failing FE² run
   // still has it to compare with.
   if (o_.dem_reference.enabled && o_.restart.empty())
-    run_dem_reference(
-        o_.dem_reference, mat_, [this](const std::string& n, double v) { out_.series(n, v); },
-        o_.label);
+    on_out([&] {
+      run_dem_reference(
+          o_.dem_reference, mat_, [this](const std::string& n, double v) { out_->series(n, v); },
+          o_.label);
+    });
   record(fem::NewtonStepReport{});
-  out_.snapshot(solver_);
-  core::Progress progress(o_.label, 0, o_.progress);
+  snapshot();
+  core::Progress progress(o_.label, 0, o_.progress && core::mpi::root());
   try {
     while (!solver_.finished()) {
       if (!step()) continue;
-      if (core::interrupted()) return interrupted();
+      if (dist_ ? interrupt_ : core::interrupted()) return interrupted();
     }
   } catch (const RunError& e) {
     fail(e);
@@ -110,16 +143,17 @@ bool Fe2Run::step() {
     return false;
   }
   ++step_;
+  if (dist_) interrupt_ = dist_->after_step();  // every RVE's info and counters everywhere
   shortcut_error_ = mat_.take_shortcut_error();
   record(r);
-  if (o_.progress)
+  if (o_.progress && core::mpi::root())
     std::fprintf(stderr,
                  "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s, %lld RVE solves (%lld DEM "
                  "steps) so far\n",
                  o_.label.c_str(), step_, r.t, r.dt, r.iterations,
                  r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "",
                  static_cast<long long>(mat_.solves()), static_cast<long long>(mat_.dem_steps()));
-  if (step_ % o_.every == 0 || solver_.finished()) out_.snapshot(solver_);
+  if (step_ % o_.every == 0 || solver_.finished()) snapshot();
   if (o_.checkpoint_every > 0 && step_ % o_.checkpoint_every == 0)
     checkpoint("checkpoint_" + std::to_string(step_) + ".h5");
   return true;
@@ -143,23 +177,28 @@ bool Fe2Run::settle() {
 }
 
 int Fe2Run::interrupted() {
-  out_.snapshot(solver_);
+  snapshot();
   checkpoint("checkpoint_last.h5");
-  out_.status("interrupted");
-  out_.close();
-  std::fprintf(stderr, "[%s] interrupted at t=%g; output and checkpoint_last.h5 in %s\n",
-               o_.label.c_str(), solver_.time(), o_.out_dir.c_str());
+  on_out([&] {
+    out_->status("interrupted");
+    out_->close();
+    std::fprintf(stderr, "[%s] interrupted at t=%g; output and checkpoint_last.h5 in %s\n",
+                 o_.label.c_str(), solver_.time(), o_.out_dir.c_str());
+  });
   return 130;
 }
 
 // The last converged state stays: fields, and a checkpoint to continue from.
 void Fe2Run::fail(const RunError& e) {
   std::ostringstream m;
+  if (dist_) dist_->share_failures();  // the failed RVEs of every rank, named by rank 0
   m << e.what() << failure_report(mat_, solver_.model());
-  out_.snapshot(solver_);
+  snapshot();
   checkpoint("checkpoint_last.h5");
-  out_.status("failed");
-  out_.close();
+  on_out([&] {
+    out_->status("failed");
+    out_->close();
+  });
   m << "\n  the last converged state (t=" << solver_.time() << ") is in " << o_.out_dir
     << "/run.h5 and checkpoint_last.h5";
   throw RunError(m.str());
@@ -169,11 +208,17 @@ int Fe2Run::complete() {
   if (o_.checkpoint_every > 0) checkpoint("checkpoint_last.h5");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - o_.started).count();
-  out_.series("wall_time", wall);
-  out_.status("completed");
-  out_.close();
-  std::fprintf(stderr, "[%s] done in %.1f s: %lld RVE solves; %s/run.h5 (+ run.xmf, rve.h5)\n",
-               o_.label.c_str(), wall, static_cast<long long>(mat_.solves()), o_.out_dir.c_str());
+  const long long moved = dist_ ? dist_->moved() : 0;
+  on_out([&] {
+    out_->series("wall_time", wall);
+    out_->status("completed");
+    out_->close();
+    std::fprintf(stderr, "[%s] done in %.1f s: %lld RVE solves", o_.label.c_str(), wall,
+                 static_cast<long long>(mat_.solves()));
+    if (core::mpi::size() > 1)
+      std::fprintf(stderr, " on %d ranks (%lld RVE moves)", core::mpi::size(), moved);
+    std::fprintf(stderr, "; %s/run.h5 (+ run.xmf, rve.h5)\n", o_.out_dir.c_str());
+  });
   return 0;
 }
 }  // namespace
@@ -181,8 +226,10 @@ int Fe2Run::complete() {
 int run_fe2(fem::NewtonSolver& solver, RveMaterial& material, const fem::NewtonOptions& newton,
             const CheckpointCounters& from, const Fe2RunOptions& options) {
   if (!options.restart.empty())
-    keep_earlier_output(options.out_dir, from.step,
-                        [&](const std::string& m) { log_line(options, m); });
+    core::mpi::on_root([&] {
+      keep_earlier_output(options.out_dir, from.step,
+                          [&](const std::string& m) { log_line(options, m); });
+    });
   Fe2Run run(solver, material, newton, from, options);
   return run.run();
 }

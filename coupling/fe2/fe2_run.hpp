@@ -31,6 +31,7 @@ struct Fe2RunOptions {
   std::vector<RvePoint> rve_points;
   SettleOptions settle;
   DemReferenceOptions dem_reference;
+  double balance_tolerance = 0.1;                 // over MPI ranks (fe2_distribution.hpp)
   std::chrono::steady_clock::time_point started;  // of the run's wall_time
 };
 

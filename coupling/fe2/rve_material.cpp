@@ -3,9 +3,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "coupling/fe2/fe2_distribution.hpp"
 #include "coupling/fe2/rve_symmetry.hpp"
 #include "coupling/fe2/rve_tangent.hpp"
 
@@ -126,6 +128,7 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.trial_info.assign(np, RvePointInfo{});
   st.solves.assign(np, 0);
   st.dem_steps.assign(np, 0);
+  st.cost.assign(np, 0.0);
   st.trial_dH.assign(np, Mat2::Zero());
   st.trial_stress.assign(np, Mat2::Zero());
   st.trial_tangent.assign(np, Mat3::Zero());
@@ -309,6 +312,7 @@ bool RveMaterial::solve_point(std::int64_t k, const Mat2& dH, const fem::Materia
   dem::DemSystem& w = st.work[tid];
   RvePointInfo& info = st.trial_info[k];
   st.trial_valid[k] = 0;
+  const auto t0 = std::chrono::steady_clock::now();  // the point's cost (load balance only)
   w = st.conv[k];  // copy-assignment reuses the workspace's buffers
   try {            // nothing may leave the parallel loop: a DEM blow-up is a failed update
     sig = solve(w, dH, info, st.scratch[tid], st.conv_snap[k].broken_bonds, image(k).bonds);
@@ -317,6 +321,7 @@ bool RveMaterial::solve_point(std::int64_t k, const Mat2& dH, const fem::Materia
     info.failure = e.what();
     return false;
   }
+  st.cost[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++st.solves[k];
   st.dem_steps[k] += info.steps;
   take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
@@ -380,6 +385,7 @@ bool RveMaterial::perturbation_tangent(std::int64_t k, const Mat2& dH, const Mat
   const int tid = omp_get_thread_num();
   dem::DemSystem& w = st.work[tid];
   RvePointInfo pinfo;
+  const auto t0 = std::chrono::steady_clock::now();
   for (int c = 0; c < 3; ++c) {
     const Mat2 E = unit_strain(c);
     w = st.conv[k];
@@ -395,6 +401,7 @@ bool RveMaterial::perturbation_tangent(std::int64_t k, const Mat2& dH, const Mat
     st.dem_steps[k] += pinfo.steps;
     info.tangent.col(c) = (voigt4(sp) - voigt4(sig)).head<3>() / options_.perturbation;
   }
+  st.cost[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.trial_tangent[k] = info.tangent;
   st.step_tangent[k] = 1;
   return true;
@@ -403,6 +410,12 @@ bool RveMaterial::perturbation_tangent(std::int64_t k, const Mat2& dH, const Mat
 void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& converged) const {
   const std::int64_t k = trial.slot;
   Store& st = *store_;
+  if (has(k) && !local(k)) {  // another rank's RVE: it commits the RVE, this one the state
+    converged = trial;
+    st.pending[k] = 0;
+    if (trial.regime == 1) converged.regime = 0;
+    return;
+  }
   if (has(k) && trial.regime == 1 && st.pending[k]) {
     // A predicted point committed without a confirmation (NewtonSolver confirms before it
     // accepts an iterate; another driver may not): its real solve becomes the state.
@@ -432,7 +445,7 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
   std::vector<RvePointInfo> infos(n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t k = 0; k < n; ++k) {
-    if (!owned_[k]) continue;
+    if (!local(k)) continue;
     const int tid = omp_get_thread_num();
     dem::DemSystem& w = st.work[tid];
     w = st.conv[k];
@@ -459,8 +472,12 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
       ++st.solves[k];
       out.push_back(k);
     }
+  // Over ranks: every rank learns of the others' settled points (their stresses, infos).
+  if (distribution_) out = distribution_->share_settled(out, states);
   return out;
 }
+
+const fem::PointExchange* RveMaterial::exchange() const { return distribution_; }
 
 bool RveMaterial::predicted() const {
   for (auto v : store_->pending)

@@ -24,6 +24,8 @@
 
 namespace fdem::fe2 {
 
+class Fe2Distribution;
+
 // Network: the contact-network elastic operator (docs/theory.md §6). Perturbation: three more
 // solves per Gauss point and iteration. Secant: the network operator of a step's first
 // solve, corrected after every solve of the step by Broyden's rank-one secant update
@@ -113,6 +115,8 @@ class RveMaterial final : public fem::CostlyMaterial {
   bool tangent_on_demand() const override { return options_.tangent == TangentKind::Perturbation; }
   bool predicted() const override;
   void set_exact(bool on) const override { store_->exact = on; }
+  // Over MPI ranks (fe2_distribution.hpp): the distribution that spreads the points.
+  const fem::PointExchange* exchange() const override;
   double density() const override { return options_.density; }
   double wave_modulus() const override { return initial_info().tangent(0, 0); }
 
@@ -155,6 +159,8 @@ class RveMaterial final : public fem::CostlyMaterial {
   bool has(std::int64_t k) const {
     return k >= 0 && k < static_cast<std::int64_t>(owned_.size()) && owned_[k];
   }
+  // Slot k's RVE lives on this rank (always without a distribution over ranks).
+  bool local(std::int64_t k) const { return has(k) && (local_.empty() || local_[k]); }
   const dem::DemSystem& converged(std::int64_t k) const { return store_->conv[k]; }
   const RvePointInfo& converged_info(std::int64_t k) const { return store_->conv_info[k]; }
   // Snapshot of the converged state of slot k (checkpoint, RVE output).
@@ -231,6 +237,7 @@ class RveMaterial final : public fem::CostlyMaterial {
     std::vector<RveScratch> scratch;      // one per thread
     std::vector<std::int64_t> solves;     // per slot (summed in slot order)
     std::vector<std::int64_t> dem_steps;  // per slot: DEM steps of its solves
+    std::vector<double> cost;             // per slot: wall time of its solves (s), balance
   };
   // One initial state per image of each prepared packing (one per packing without
   // random_orientation), packing-major: images_[p * images_per_packing_ + index].
@@ -251,6 +258,11 @@ class RveMaterial final : public fem::CostlyMaterial {
   std::vector<Image> images_;
   std::vector<std::uint16_t> point_image_;  // per slot (attach), empty: all images_[0]
   std::vector<char> owned_;
+  // Over MPI ranks (fe2_distribution.hpp): which slots this rank holds and solves (empty:
+  // all), and the distribution, which moves RVEs and shares their results.
+  friend class Fe2Distribution;
+  std::vector<char> local_;
+  Fe2Distribution* distribution_ = nullptr;
   std::unique_ptr<Store> store_;  // mutable through the pointer: update() is const
 };
 
