@@ -4,6 +4,15 @@
 //   speedup             solves/s with N threads over 1 thread
 //   newton_iteration_s  one Newton iteration (RVE updates + tangent + linear solve) on the
 //                       full hollow-cylinder mesh (400 Q8, 1600 RVEs) with N threads
+//   newton_linear_solve_s  its macro linear solve (factorization + substitution), the
+//                       part every rank repeats (docs/theory.md §11)
+//   rve_cost_mean_s, rve_cost_cv, rve_cost_max_over_mean   (1 rank) the wall time of each
+//                       cylinder RVE's solves in that iteration: mean, coefficient of
+//                       variation, largest over mean
+//   exchange_bytes, exchange_s  (R > 1 ranks) one exchange of the cylinder's responses
+//                       and trial states (fe2_distribution.hpp): bytes every rank
+//                       receives, wall time (mean of 20); allgather_latency_s that of
+//                       an allgather of 8 bytes per rank (mean of 200)
 //   identical_1_vs_N_threads  yes if every stress has the same bits
 // Under `mpirun -np R` (docs/user_guide.md) the RVEs are spread over the R ranks
 // (fe2_distribution.hpp), each with N threads: rve_solves_per_s and newton_iteration_s are
@@ -13,7 +22,9 @@
 // cached in out/bench_fe2/.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -57,6 +68,26 @@ fe2::RveMaterialOptions bench_options(const dem::Particles& p) {
 
 double seconds(Clock::time_point a) {
   return std::chrono::duration<double>(Clock::now() - a).count();
+}
+
+// One exchange of np points' responses and trial states over the ranks, timed (20 times).
+void bench_exchange(const fe2::Fe2Distribution& dist, int np, bool root) {
+  std::vector<fem::MaterialResponse> responses(np);
+  std::vector<fem::MaterialState> trial(np);
+  constexpr int kTimes = 20;
+  core::mpi::barrier();
+  const auto t0 = Clock::now();
+  for (int i = 0; i < kTimes; ++i) dist.exchange(responses, trial, true);
+  const double t = seconds(t0) / kTimes;
+  // The latency: an allgather of 8 bytes per rank.
+  const char word[8] = {};
+  core::mpi::barrier();
+  const auto t1 = Clock::now();
+  for (int i = 0; i < 10 * kTimes; ++i) core::mpi::allgather(word);
+  const double lat = seconds(t1) / (10 * kTimes);
+  if (root)
+    std::printf("exchange_bytes=%lld\nexchange_s=%.4g\nallgather_latency_s=%.4g\n",
+                static_cast<long long>(dist.last_exchange_bytes()), t, lat);
 }
 
 }  // namespace
@@ -185,8 +216,23 @@ int bench_fe2(int argc, char** argv) {
     const double t = seconds(t0);
     const auto n = core::mpi::sum(mat->solves() - before);  // each rank counts its own
     if (root)
-      std::printf("cylinder_rves=%d\ncylinder_rve_solves=%lld\nnewton_iteration_s=%.4g\n",
-                  model.n_points(), static_cast<long long>(n), t);
+      std::printf(
+          "cylinder_rves=%d\ncylinder_rve_solves=%lld\nnewton_iteration_s=%.4g\n"
+          "newton_linear_solve_s=%.4g\n",
+          model.n_points(), static_cast<long long>(n), t, solver.last_solve_seconds());
+    if (dist) {
+      bench_exchange(*dist, model.n_points(), root);
+    } else {
+      double sum = 0, sq = 0, mx = 0;
+      for (int k = 0; k < model.n_points(); ++k) {
+        sum += mat->cost(k);
+        sq += mat->cost(k) * mat->cost(k);
+        mx = std::max(mx, mat->cost(k));
+      }
+      const double mean = sum / model.n_points();
+      std::printf("rve_cost_mean_s=%.4g\nrve_cost_cv=%.4g\nrve_cost_max_over_mean=%.4g\n", mean,
+                  std::sqrt(std::max(0.0, sq / model.n_points() - mean * mean)) / mean, mx / mean);
+    }
   }
   if (root) std::printf("identical_1_vs_N_threads=%s\n", same ? "yes" : "no");
   return 0;

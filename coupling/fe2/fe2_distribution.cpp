@@ -111,6 +111,7 @@ void Fe2Distribution::exchange(std::span<fem::MaterialResponse> responses,
     w.put(st.pending[k]);
   }
   const auto all = core::mpi::allgather(w.bytes);
+  exchange_bytes_ = static_cast<std::int64_t>(all.size());
   auto& pending = mat_.store_->pending;
   for_each_record(all, [&](std::int64_t k, core::ByteReader& r) {
     fem::MaterialResponse& resp = responses[k];

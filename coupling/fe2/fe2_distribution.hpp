@@ -58,6 +58,8 @@ class Fe2Distribution final : public fem::PointExchange {
   // RVEs moved between ranks so far.
   double imbalance() const { return imbalance_; }
   std::int64_t moved() const { return moved_; }
+  // Bytes every rank received in the last exchange (all ranks' records; benchmark).
+  std::int64_t last_exchange_bytes() const { return exchange_bytes_; }
 
  private:
   void assign(const std::vector<int>& owner);
@@ -72,6 +74,7 @@ class Fe2Distribution final : public fem::PointExchange {
   std::vector<std::int64_t> gathered_;  // held by rank 0 for an output only
   double imbalance_ = 1;
   std::int64_t moved_ = 0;
+  mutable std::int64_t exchange_bytes_ = 0;
 };
 
 }  // namespace fdem::fe2

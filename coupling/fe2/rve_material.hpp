@@ -165,6 +165,8 @@ class RveMaterial final : public fem::CostlyMaterial {
   const RvePointInfo& converged_info(std::int64_t k) const { return store_->conv_info[k]; }
   // Snapshot of the converged state of slot k (checkpoint, RVE output).
   RveSnapshot converged_snapshot(std::int64_t k) const { return store_->conv_snap[k]; }
+  // Wall time of slot k's solves since the last re-balance over ranks (s; benchmark).
+  double cost(std::int64_t k) const { return store_->cost[k]; }
   std::int64_t n_slots() const { return static_cast<std::int64_t>(owned_.size()); }
   // Gauss points whose last update failed (cleared at commit): slot and info.
   std::vector<std::pair<std::int64_t, RvePointInfo>> failures() const;
