@@ -155,7 +155,7 @@ int bench_fe2(int argc, char** argv) {
     }
     std::vector<Mat3> tangents(model.n_points());
     fem::ElementBuffer buf;
-    core::mpi::barrier();
+    if (spread) core::mpi::barrier();
     const auto t0 = Clock::now();
     const int failed = fem::internal_force(model, du, conv, trial, f, buf, tangents);
     const double t = seconds(t0);
