@@ -1,5 +1,6 @@
 #include "core/mpi_context.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -161,7 +162,20 @@ void abort(int code) {
 #else  // one rank: every collective is the identity
 
 bool enabled() { return false; }
-Session::Session(int*, char***) {}
+// Started as one of several ranks by a launcher: each process would run the whole case
+// into the same folder. Refused before any work.
+Session::Session(int*, char***) {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* n = std::getenv(v);
+    if (n && std::atoi(n) > 1) {
+      std::fprintf(stderr,
+                   "fdem: error: started as one of %s MPI ranks, but this fdem is built without "
+                   "MPI (FDEM_MPI=OFF, docs/building.md); run it without mpirun\n",
+                   n);
+      std::exit(1);
+    }
+  }
+}
 Session::~Session() = default;
 int rank() { return 0; }
 int size() { return 1; }
