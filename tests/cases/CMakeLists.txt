@@ -53,11 +53,13 @@ set_tests_properties(ColumnCollapse.SweepFollowsThePublishedRunoutLaws PROPERTIE
                      TIMEOUT 3600 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
 # FE² over MPI ranks (tests/cases/mpi_test.sh): `mpirun -np 2 --oversubscribe` on the
 # loopback interface only; skipped (77) when fdem is built without FDEM_MPI. CI runs as
-# root, which OpenMPI refuses unless told.
+# root, which OpenMPI refuses unless told. Under AddressSanitizer (scripts/sanitize.sh all)
+# the leak check is off for these runs: OpenMPI's plugins, unloaded at MPI_Finalize, leave
+# allocations LeakSanitizer reports in unknown modules (address and UB checks stay on).
 foreach(mode bits restart failure refuse)
   add_test(NAME FdemMpi.${mode}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:fdem>
             ${CMAKE_CURRENT_SOURCE_DIR}/mpi_fe2_small.json ${mode} ${FDEM_MPI})
   set_tests_properties(FdemMpi.${mode} PROPERTIES LABELS mpi TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,tcp;OMPI_MCA_btl_tcp_if_include=lo;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1")
+    ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,tcp;OMPI_MCA_btl_tcp_if_include=lo;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1;ASAN_OPTIONS=detect_leaks=0")
 endforeach()
