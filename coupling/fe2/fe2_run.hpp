@@ -7,7 +7,9 @@
 //  - checkpoint_<step>.h5 every checkpoint_every steps, and checkpoint_last.h5 at the end
 //    of a run with checkpoints, when it fails (the last converged state) or when it is
 //    interrupted (core::interrupted);
-//  - a restart's earlier output kept (fe2_restart.hpp).
+//  - a restart's earlier output kept (fe2_restart.hpp);
+//  - under mpirun with several ranks, the RVEs spread over them (fe2_distribution.hpp),
+//    rank 0 writing the output and the checkpoints, every rank stopping together.
 #include <chrono>
 #include <string>
 #include <vector>
