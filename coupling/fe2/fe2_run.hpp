@@ -7,7 +7,9 @@
 //  - checkpoint_<step>.h5 every checkpoint_every steps, and checkpoint_last.h5 at the end
 //    of a run with checkpoints, when it fails (the last converged state) or when it is
 //    interrupted (core::interrupted);
-//  - a restart's earlier output kept (fe2_restart.hpp).
+//  - a restart's earlier output kept (fe2_restart.hpp);
+//  - under mpirun with several ranks, the RVEs spread over them (fe2_distribution.hpp),
+//    rank 0 writing the output and the checkpoints, every rank stopping together.
 #include <chrono>
 #include <string>
 #include <vector>
@@ -31,6 +33,7 @@ struct Fe2RunOptions {
   std::vector<RvePoint> rve_points;
   SettleOptions settle;
   DemReferenceOptions dem_reference;
+  double balance_tolerance = 0.1;                 // over MPI ranks (fe2_distribution.hpp)
   std::chrono::steady_clock::time_point started;  // of the run's wall_time
 };
 
