@@ -63,5 +63,5 @@ foreach(mode bits restart failure refuse)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:fdem>
             ${CMAKE_CURRENT_SOURCE_DIR}/mpi_fe2_small.json ${mode} ${FDEM_MPI})
   set_tests_properties(FdemMpi.${mode} PROPERTIES LABELS mpi TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,tcp;OMPI_MCA_btl_tcp_if_include=lo;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1;ASAN_OPTIONS=detect_leaks=0")
+    ENVIRONMENT "${FDEM_TEST_ENVIRONMENT};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,tcp;OMPI_MCA_btl_tcp_if_include=lo;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1;ASAN_OPTIONS=detect_leaks=0")
 endforeach()
