@@ -24,6 +24,7 @@
 #include "fem/linear_elastic.hpp"
 #include "fem/mesh_generators.hpp"
 #include "fem/mohr_coulomb.hpp"
+#include "fem/newton_checkpoint.hpp"
 #include "fem/newton_solver.hpp"
 
 namespace fdem::cases {
@@ -45,7 +46,7 @@ struct CaseSpec {
   NewtonOptions newton;
   ExplicitOptions expl;
   int every = 1, series_every = 1;
-  long long checkpoint_every = 0;  // explicit only
+  long long checkpoint_every = 0;  // explicit: time steps; static: load steps
   std::vector<ProbeSpec> probes;
   bool log_iterations = false;
   ControlSpec control;  // static.control
@@ -115,10 +116,12 @@ CaseSpec read_case(Section& root) {
                                    "explicit: append to /series every this many steps"));
     c.checkpoint_every = s.integer(
         "checkpoint_every", 0, Range::at_least(0),
-        "explicit: steps between checkpoints (checkpoint.h5 in the output folder, for fdem run "
-        "--restart; 0: none; SIGTERM and Ctrl-C write one too)");
-    if (c.checkpoint_every > 0 && c.type != "explicit")
-      s.fail("checkpoint_every", "only explicit analyses write checkpoints");
+        "steps between checkpoints (explicit: time steps; static: accepted load steps; "
+        "checkpoint.h5 in the output folder, for fdem run --restart; 0: none; SIGTERM and "
+        "Ctrl-C write one too)");
+    if (c.checkpoint_every > 0 && c.type == "strength_reduction")
+      s.fail("checkpoint_every",
+             "strength_reduction runs write no checkpoints (explicit and static analyses do)");
     c.probes = read_probes(s);
     s.finish();
   }
@@ -126,24 +129,44 @@ CaseSpec read_case(Section& root) {
   return c;
 }
 
-int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
-               const std::vector<Probe>& probes, FeOutput& out, const RunOptions& opts,
-               const std::string& label) {
+// What the message of an interrupted run adds when it wrote a checkpoint at the stop.
+std::string restart_hint(const RunOptions& opts, bool checkpoint_written) {
+  if (!checkpoint_written) return "";
+  return "; fdem run " + opts.case_path + " --restart " + core::checkpoint_path(opts.out_dir) +
+         " continues";
+}
+
+std::unique_ptr<NewtonSolver> make_newton(const CaseSpec& c, const FeModel& model,
+                                          const Loads& loads) {
   NewtonOptions o = c.newton;
   o.t_end = c.t_end;
   apply_control(c.control, model.mesh(), o);
-  NewtonSolver s(model, loads, o);
+  auto s = std::make_unique<NewtonSolver>(model, loads, o);
   if (c.log_iterations)
-    s.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
+    s->log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
+  return s;
+}
+
+void write_static_checkpoint(const RunOptions& opts, FeOutput& out, const NewtonSolver& s,
+                             long long step) {
+  core::write_run_checkpoint(
+      opts.out_dir, "fem", step, out.file(), out.xdmf_steps(),
+      [&](core::H5File& f) { write_newton_state(f, "/checkpoint/newton", s, step); });
+}
+
+// `step`: the load steps accepted before (a restart: those of the checkpoint).
+int run_static(const CaseSpec& c, NewtonSolver& s, long long step, const std::vector<Probe>& probes,
+               FeOutput& out, const RunOptions& opts, const std::string& label) {
   core::Progress progress(label, 0, opts.progress);
-  long long step = 0;
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", s.time());
     write_step_report(out, r);
     write_probes(out, probes, s.displacement(), s.internal_force());
   };
-  record(NewtonStepReport{});
-  out.write_fields(0.0, s.displacement(), {}, s.states());
+  if (opts.restart.empty()) {
+    record(NewtonStepReport{});
+    out.write_fields(0.0, s.displacement(), {}, s.states());
+  }
   try {
     while (!s.finished()) {
       const auto r = s.step();
@@ -155,12 +178,17 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
                      r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "");
       if (step % c.every == 0 || s.finished())
         out.write_fields(s.time(), s.displacement(), {}, s.states());
+      if (c.checkpoint_every > 0 && step % c.checkpoint_every == 0 && !s.finished())
+        write_static_checkpoint(opts, out, s, step);
       if (core::interrupted()) {
+        // The checkpoint first: the outputs of the stop are not the uninterrupted run's.
+        if (!s.finished()) write_static_checkpoint(opts, out, s, step);
         out.write_fields(s.time(), s.displacement(), {}, s.states());
         out.status("interrupted");
         out.close();
-        std::fprintf(stderr, "[%s] interrupted at t=%g; output in %s is complete up to here\n",
-                     label.c_str(), s.time(), opts.out_dir.c_str());
+        std::fprintf(stderr, "[%s] interrupted at t=%g; output in %s is complete up to here%s\n",
+                     label.c_str(), s.time(), opts.out_dir.c_str(),
+                     restart_hint(opts, !s.finished()).c_str());
         return 130;
       }
     }
@@ -229,13 +257,46 @@ int run_explicit(const CaseSpec& c, ExplicitSolver& s, const std::vector<Probe>&
       fields();
       out.status("interrupted");
       out.close();
-      std::fprintf(stderr, "[%s] interrupted at step %lld; output in %s is complete up to here\n",
-                   label.c_str(), n, opts.out_dir.c_str());
+      std::fprintf(stderr, "[%s] interrupted at step %lld; output in %s is complete up to here%s\n",
+                   label.c_str(), n, opts.out_dir.c_str(), restart_hint(opts, n < nsteps).c_str());
       return 130;
     }
   }
   progress.finish(nsteps, s.time());
   return 0;
+}
+
+// Restores the solver of the case from a checkpoint opened by open_run_checkpoint (after the
+// case is read, before any output): the analysis, the mesh and the state must fit the case.
+// Returns the load steps a static run had accepted (0 for explicit runs).
+long long restore_fem(const core::H5File& checkpoint, const FeModel& model, const RunOptions& opts,
+                      ExplicitSolver* expl, NewtonSolver* newton) {
+  const std::string where = "fdem run --restart: " + opts.restart;
+  if (!expl && !newton)
+    throw InputError(where + ": " + opts.case_path +
+                     " is a strength_reduction analysis; it does not continue from a checkpoint");
+  const std::string group = expl ? "/checkpoint/fem" : "/checkpoint/newton";
+  if (!checkpoint.exists(group))
+    throw InputError(where + ": a checkpoint of " + (expl ? "a static" : "an explicit") +
+                     " FE run; " + opts.case_path + " is " + (expl ? "an explicit" : "a static") +
+                     " analysis");
+  const auto n =
+      expl ? stored_explicit_size(checkpoint, group) : stored_newton_size(checkpoint, group);
+  if (n.dofs != static_cast<std::size_t>(model.n_dofs()) ||
+      n.points != static_cast<std::size_t>(model.n_points()))
+    throw InputError(where + ": a checkpoint of a mesh of " + std::to_string(n.dofs) +
+                     " dofs and " + std::to_string(n.points) + " Gauss points; the case has " +
+                     std::to_string(model.n_dofs()) + " dofs and " +
+                     std::to_string(model.n_points()));
+  try {
+    if (expl) {
+      read_explicit_state(checkpoint, group, *expl);
+      return 0;
+    }
+    return read_newton_state(checkpoint, group, *newton);
+  } catch (const InputError& e) {
+    throw InputError("fdem run --restart: " + std::string(e.what()));
+  }
 }
 
 }  // namespace
@@ -264,26 +325,13 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
     loads.gravity_scale = TimeFunction::table({0.0, c.t_end}, {0.0, c.t_end});
   const std::vector<Probe> probes = make_probes(c.probes, model->mesh());
   const std::string label = fs::path(opts.case_path).parent_path().filename().string();
-  // The explicit solver refuses a too-large step before any output exists.
+  // The solvers refuse a too-large step or a bad control before any output exists.
   std::unique_ptr<ExplicitSolver> expl;
+  std::unique_ptr<NewtonSolver> newton;
   if (c.type == "explicit") expl = std::make_unique<ExplicitSolver>(*model, loads, c.expl);
-  if (checkpoint) {
-    if (!expl)
-      throw InputError(where + ": " + opts.case_path +
-                       " is a static analysis; only explicit FE runs continue from a checkpoint");
-    const auto n = stored_explicit_size(*checkpoint, "/checkpoint/fem");
-    if (n.dofs != static_cast<std::size_t>(model->n_dofs()) ||
-        n.points != static_cast<std::size_t>(model->n_points()))
-      throw InputError(where + ": " + opts.restart + ": a checkpoint of a mesh of " +
-                       std::to_string(n.dofs) + " dofs and " + std::to_string(n.points) +
-                       " Gauss points; the case has " + std::to_string(model->n_dofs()) +
-                       " dofs and " + std::to_string(model->n_points()));
-    try {
-      read_explicit_state(*checkpoint, "/checkpoint/fem", *expl);
-    } catch (const InputError& e) {
-      throw InputError(where + ": " + e.what());
-    }
-  }
+  if (c.type == "static") newton = make_newton(c, *model, loads);
+  long long steps_done = 0;  // static: load steps accepted before a restart
+  if (checkpoint) steps_done = restore_fem(*checkpoint, *model, opts, expl.get(), newton.get());
   std::fprintf(
       stderr, "[%s] %s: %d %s elements, %d nodes, %d Gauss points, %s analysis, %d thread(s)\n",
       label.c_str(), c.title.c_str(), model->n_elements(), model->mesh().type_names().c_str(),
@@ -295,7 +343,7 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
     core::restore_output(opts.restart, opts.out_dir, index);
     writer.emplace(opts.out_dir, *model, index.xdmf);
     std::fprintf(stderr, "[%s] restarted from %s at step %lld\n", label.c_str(),
-                 opts.restart.c_str(), expl->step_count());
+                 opts.restart.c_str(), expl ? expl->step_count() : steps_done);
   } else {
     writer.emplace(opts.out_dir, *model, opts.case_path, opts.case_text, omp_get_max_threads());
   }
@@ -306,7 +354,7 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
     o.t_end = c.t_end;
     rc = run_strength_reduction(c.mesh, c.materials, c.plane, loads, o, c.srm, out, opts, label);
   } else {
-    rc = c.type == "static" ? run_static(c, *model, loads, probes, out, opts, label)
+    rc = c.type == "static" ? run_static(c, *newton, steps_done, probes, out, opts, label)
                             : run_explicit(c, *expl, probes, out, opts, label);
   }
   if (rc == 0) {

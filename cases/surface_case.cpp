@@ -450,9 +450,13 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
         if (!f_out) out.snapshot(fe, dem, *cp);
         out.status("interrupted");
         out.close();
+        const std::string hint = n < nsteps && !slide
+                                     ? "; fdem run " + opts.case_path + " --restart " +
+                                           core::checkpoint_path(opts.out_dir) + " continues"
+                                     : "";
         std::fprintf(stderr,
-                     "[%s] interrupted at FE step %lld; output in %s is complete up to here\n",
-                     label.c_str(), static_cast<long long>(n), opts.out_dir.c_str());
+                     "[%s] interrupted at FE step %lld; output in %s is complete up to here%s\n",
+                     label.c_str(), static_cast<long long>(n), opts.out_dir.c_str(), hint.c_str());
         return 130;
       }
     }

@@ -19,7 +19,9 @@ fdem_library(fem
   absorbing_boundary.cpp
   explicit_solver.cpp
   strength_reduction.cpp
+  material_state_io.cpp
   explicit_checkpoint.cpp
+  newton_checkpoint.cpp
   fe_output.cpp
   gmsh_reader.cpp
   elastic_kernel.cpp)

@@ -3,14 +3,9 @@
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "fem/explicit_solver.hpp"
+#include "fem/material_state_io.hpp"
 
 namespace fdem::fem {
-
-namespace {
-
-constexpr std::size_t kStateColumns = 13;
-
-}  // namespace
 
 // The private fields of ExplicitSolver that a step depends on (friend of ExplicitSolver).
 struct ExplicitCheckpointAccess {
@@ -30,17 +25,7 @@ struct ExplicitCheckpointAccess {
     for (const auto& [name, field] : kFields)
       f.write(g + "/" + name, s.*field, {(s.*field).size()});
     f.write(g + "/reactions_old", s.react_old_, {s.react_old_.size()});
-    const auto states = s.states();  // brings the fast kernel's states up to date
-    std::vector<double> data;
-    std::vector<std::int64_t> tags;
-    for (const auto& st : states) {
-      for (const Vec4* v : {&st.stress, &st.strain, &st.plastic_strain})
-        data.insert(data.end(), v->data(), v->data() + 4);
-      data.push_back(st.eq_plastic_strain);
-      tags.insert(tags.end(), {st.slot, st.regime});
-    }
-    f.write(g + "/states", data, {states.size(), kStateColumns});
-    f.write(g + "/state_tags", tags, {states.size(), 2});
+    write_material_states(f, g, s.states());  // states(): the fast kernel's brought up to date
     const Energies& e = s.en_;
     const std::vector<double> en = {e.kinetic, e.internal, e.external, e.damping, e.absorbed};
     f.write(g + "/energies", en, {en.size()});
@@ -55,20 +40,7 @@ struct ExplicitCheckpointAccess {
     const std::size_t nd = s.u_.size();
     for (const auto& [name, field] : kFields) s.*field = f.read_doubles_exactly(g + "/" + name, nd);
     s.react_old_ = f.read_doubles_exactly(g + "/reactions_old", s.react_old_.size());
-    const std::size_t np = s.conv_.size();
-    const auto data = f.read_doubles_exactly(g + "/states", np * kStateColumns);
-    const auto tags = f.read_ints(g + "/state_tags");
-    if (tags.size() != 2 * np) throw InputError(f.path() + ": " + g + "/state_tags: wrong size");
-    for (std::size_t p = 0; p < np; ++p) {
-      const double* d = data.data() + p * kStateColumns;
-      MaterialState& st = s.conv_[p];
-      st.stress = Vec4(d[0], d[1], d[2], d[3]);
-      st.strain = Vec4(d[4], d[5], d[6], d[7]);
-      st.plastic_strain = Vec4(d[8], d[9], d[10], d[11]);
-      st.eq_plastic_strain = d[12];
-      st.slot = tags[2 * p];
-      st.regime = static_cast<int>(tags[2 * p + 1]);
-    }
+    s.conv_ = read_material_states(f, g, s.conv_.size());
     const auto en = f.read_doubles_exactly(g + "/energies", 5);
     s.en_ = Energies{en[0], en[1], en[2], en[3], en[4]};
     s.t_ = f.read_double_attribute(g, "t");

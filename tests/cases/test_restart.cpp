@@ -157,6 +157,37 @@ TEST(FemRestart, PulseLeavingThroughAnAbsorbingEndContinuesBitForBit) {
   expect_restart_bit_for_bit(fdem::cases::run_fem_case, j.dump().c_str(), 240, 1);
 }
 
+// The shipped strip footing (static Newton, Mohr-Coulomb soil), made smaller: the soil
+// yields under the footing and the load steps grow (from 0.05 to 0.075): plastic strain and
+// the next step size carry state across the checkpoint. `controlled`: a pressure ramp under control
+// of the footing's mean settlement (cases/fe_footing: the Prandtl load), with the extrapolating
+// predictor, so the next dq and the last accepted increment are restored too.
+std::string footing(bool controlled) {
+  Json j = fdem::test::shipped_case("fe_footing");
+  j["mesh"]["nx"] = 12;
+  j["mesh"]["ny"] = 10;
+  j["output"]["every"] = 1;
+  if (controlled) {
+    j["boundary"][4] = Json{{"type", "pressure"},
+                            {"set", "footing"},
+                            {"function", "ramp"},
+                            {"value", 8e4},
+                            {"t_ramp", 1}};
+    j["static"]["control"] =
+        Json{{"set", "footing"}, {"component", "y"}, {"increment", -5e-3}, {"end", -0.05}};
+    j["static"]["predictor"] = "extrapolate";
+  }
+  return j.dump();
+}
+
+TEST(FemRestart, StaticFootingPushedToFailureContinuesBitForBit) {
+  expect_restart_bit_for_bit(fdem::cases::run_fem_case, footing(false).c_str(), 5, 1);
+}
+
+TEST(FemRestart, StaticFootingUnderDisplacementControlContinuesBitForBitOnTwoThreads) {
+  expect_restart_bit_for_bit(fdem::cases::run_fem_case, footing(true).c_str(), 4, 2);
+}
+
 // The shipped disks dropped on a slab (surface coupling), made smaller and faster: disk-edge
 // contact history, two DEM substeps per FE step.
 std::string slab() {
@@ -220,6 +251,29 @@ TEST(DemRestart, RefusesACheckpointThatDoesNotFitBeforeAnyWork) {
       .attribute("/checkpoint", "format_version", std::int64_t{99});
   EXPECT_HAS(refusal(fdem::cases::run_dem_case, kBox, future, "future"),
              "checkpoint format_version 99");
+}
+
+// A static checkpoint for an explicit case and the other way round, and any checkpoint for a
+// strength reduction, are refused before any work.
+TEST(FemRestart, RefusesACheckpointOfAnotherAnalysisBeforeAnyWork) {
+  const RunOptions st = options(with_checkpoints(footing(false).c_str(), 5), "static_source");
+  ASSERT_EQ(run(fdem::cases::run_fem_case, st), 0);
+  const RunOptions ex = options(with_checkpoints(bar(false).c_str(), 70), "explicit_source");
+  ASSERT_EQ(run(fdem::cases::run_fem_case, ex), 0);
+  EXPECT_HAS(refusal(fdem::cases::run_fem_case, bar(false), st.out_dir + "/checkpoint.h5",
+                     "explicit_from_static"),
+             "a checkpoint of a static FE run; ");
+  EXPECT_HAS(refusal(fdem::cases::run_fem_case, footing(false), ex.out_dir + "/checkpoint.h5",
+                     "static_from_explicit"),
+             "a checkpoint of an explicit FE run; ");
+  Json other = Json::parse(footing(false));
+  other["mesh"]["nx"] = 11;
+  EXPECT_HAS(refusal(fdem::cases::run_fem_case, other.dump(), st.out_dir + "/checkpoint.h5",
+                     "static_other_mesh"),
+             "a checkpoint of a mesh of ");
+  Json srm = fdem::core::load_json_file(std::string(FDEM_SOURCE_DIR) + "/cases/fe_slope/case.json");
+  EXPECT_HAS(refusal(fdem::cases::run_fem_case, srm.dump(), st.out_dir + "/checkpoint.h5", "srm"),
+             "does not continue from a checkpoint");
 }
 
 }  // namespace

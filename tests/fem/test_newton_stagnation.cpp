@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,25 +23,33 @@ using namespace fdem;
 using namespace fdem::fem;
 
 namespace {
-// Linear elastic with a stress error that jumps with the strain increment: A E |de|^2 / 1e-4
-// times a pseudo-random number in [-1, 1] drawn from the bits of de. Like an RVE at a
-// metastable state, the response is discontinuous at the scale of a Newton correction,
-// so Newton cannot converge on it unless the step is small enough for the jump to sit
-// under the tolerance (relative to the stress, the jump grows with the step |de|).
+// Linear elastic with a stress error that jumps at every evaluation: A E |de|^2 / 1e-4 times
+// a pseudo-random number in [-1, 1], a new one each time a Gauss point is updated. Like an
+// RVE at a metastable state, the response is discontinuous at the scale of a Newton
+// correction (even one of round-off size), so Newton cannot converge on it unless the step
+// is small enough for the jump to sit under the tolerance (relative to the stress, the
+// jump grows with the step |de|). The numbers are drawn from the point (its slot, set by
+// number_points) and its count of updates, the same in every build; numbers drawn from the
+// bits of de differed between builds (optimisation, FMA contraction, sanitizers change the
+// last bits) and so did the outcome of these tests.
 class JumpyElastic final : public Material {
  public:
-  JumpyElastic(double E, double amplitude) : real_(E, 0.3, 1.0), E_(E), a_(amplitude) {}
+  static constexpr std::size_t kMaxPoints = 64;
+  JumpyElastic(double E, double amplitude)
+      : real_(E, 0.3, 1.0), E_(E), a_(amplitude), draws_(kMaxPoints, 0) {}
   std::string name() const override { return "jumpy elastic"; }
   MaterialResponse update(const Mat2& dH, const MaterialState& converged, MaterialState& trial,
                           bool want_tangent) const override {
     ++updates;
     MaterialResponse r = real_.update(dH, converged, trial, want_tangent);
     const Vec3 e = strain_increment(dH);
-    std::uint64_t h = std::bit_cast<std::uint64_t>(e[0]) * 0x9E3779B97F4A7C15ull ^
-                      std::bit_cast<std::uint64_t>(e[1]) * 0xC2B2AE3D27D4EB4Full;
-    h ^= h >> 29;
-    h *= 0xBF58476D1CE4E5B9ull;
-    h ^= h >> 32;
+    // A point is updated by one thread at a time: its counter is its own.
+    const auto k = static_cast<std::size_t>(converged.slot);
+    if (k >= draws_.size()) throw std::logic_error("JumpyElastic: points not numbered");
+    std::uint64_t h = (static_cast<std::uint64_t>(k) << 40 ^ draws_[k]++) + 0x9E3779B97F4A7C15ull;
+    h = (h ^ h >> 30) * 0xBF58476D1CE4E5B9ull;  // splitmix64
+    h = (h ^ h >> 27) * 0x94D049BB133111EBull;
+    h ^= h >> 31;
     const double u = static_cast<double>(h >> 11) * 0x1.0p-53 * 2 - 1;
     const double jump = a_ * E_ * e.squaredNorm() / 1e-4 * u;
     r.stress[0] += jump;
@@ -58,7 +66,14 @@ class JumpyElastic final : public Material {
  private:
   LinearElastic real_;
   double E_, a_;
+  mutable std::vector<std::uint64_t> draws_;  // updates so far, per point
 };
+
+// Gives each Gauss point of a solver its index as slot (JumpyElastic's key).
+void number_points(NewtonSolver& s) {
+  auto states = s.initial_states();
+  for (std::size_t k = 0; k < states.size(); ++k) states[k].slot = static_cast<std::int64_t>(k);
+}
 
 // A 1 x 1 block on rollers (bottom, left), top pushed down by 1e-3 in pseudo-time 1.
 struct Block {
@@ -98,6 +113,7 @@ RunCount run_jumpy(int stagnation) {
   o.tol_displacement = 1;
   o.stagnation_iterations = stagnation;
   NewtonSolver s(*b.model, b.loads, o);
+  number_points(s);
   RunCount rc;
   s.log = [&](const std::string& l) {
     if (l.find("residual stagnates") != std::string::npos) ++rc.stagnation_cuts;
@@ -179,12 +195,14 @@ TEST(NewtonNoiseFloor, StalledStepsAreAcceptedAndTheirResidualIsNotAccumulated) 
     auto mat = std::make_shared<JumpyElastic>(1e7, 0.05);
     Block b(mat);
     NewtonSolver s(*b.model, b.loads, floor_options(0));
+    number_points(s);
     EXPECT_THROW(s.run(), RunError);  // without the floor the jumps stop the run
   }
   auto mat = std::make_shared<JumpyElastic>(1e7, 0.05);
   Block b(mat);
   const double accept = 0.05;
   NewtonSolver s(*b.model, b.loads, floor_options(accept));
+  number_points(s);
   int stalled = 0, steps = 0;
   double worst = 0;
   s.run([&](const NewtonStepReport& r) {
