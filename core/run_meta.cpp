@@ -17,6 +17,9 @@ void write_run_meta(H5File& file, const std::string& kind, const std::string& ca
   file.attribute("/meta", "case_file", case_path);
   file.attribute("/meta", "case_text", case_text);
   file.attribute("/meta", "threads", static_cast<std::int64_t>(threads));
+  // The first thing on the disk: a disk that fills (or a kill) during the first outputs
+  // leaves a file that opens and names its case (docs/reliability.md "Faults injected").
+  file.flush();
 }
 
 }  // namespace fdem::core

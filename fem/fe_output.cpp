@@ -104,6 +104,9 @@ FeOutput::FeOutput(const std::string& dir, const FeModel& model, const std::stri
       xmf_(dir + "/run.xmf") {
   core::write_run_meta(h5_, "fem", case_path, case_text, threads);
   write_mesh(h5_, model);
+  // On the disk before the first output: a disk that fills (or a kill) during it leaves a
+  // file that opens, with the case and the mesh (docs/reliability.md "Faults injected").
+  h5_.flush();
 }
 
 FeOutput::FeOutput(const std::string& dir, const FeModel& model, std::vector<core::XdmfStep> steps)

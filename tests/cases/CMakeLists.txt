@@ -43,6 +43,20 @@ foreach(fault sigterm sigkill fsize)
   set_tests_properties(FdemFault.${fault} PROPERTIES LABELS unit TIMEOUT 180
                        ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
 endforeach()
+# The same faults in an explicit FE, a static (Newton) FE and a surface-coupled run; the
+# file-size limit (KiB) of each falls after its first few outputs.
+foreach(kind_limit fe_explicit:1000 fe_static:400 surface:400)
+  string(REPLACE ":" ";" kl ${kind_limit})
+  list(GET kl 0 kind)
+  list(GET kl 1 limit)
+  foreach(fault sigterm sigkill fsize)
+    add_test(NAME FdemFault.${kind}_${fault}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:fdem>
+              ${CMAKE_CURRENT_SOURCE_DIR}/fault_${kind}.json ${fault} ${limit})
+    set_tests_properties(FdemFault.${kind}_${fault} PROPERTIES LABELS unit TIMEOUT 180
+                         ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+  endforeach()
+endforeach()
 # The sweep of cases/column_collapse over the aspect ratio (0.5 ... 8, about 2000 disks each,
 # several minutes): every deposit at rest, the runout against the published laws
 # (cases/column_collapse/README.md). Writes the sweep and its figure under test_out/.

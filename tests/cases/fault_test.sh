@@ -6,11 +6,13 @@
 #            run wrote before the last, and --restart from the last checkpoint ends with the
 #            uninterrupted run's output
 #   fsize    a file-size limit (ulimit -f, SIGXFSZ ignored so write() fails with EFBIG) as a
-#            full disk: exit 2, a message naming run.h5 and "File too large", and what was
-#            written before the limit reads back
-# usage: fault_test.sh FDEM CASE.json MODE   (CASE.json has output.checkpoint_every)
+#            full disk: exit 2, a message naming the file (run.h5, or the checkpoint being
+#            written) and "File too large", and what run.h5 held before the limit reads back
+# Any kind of run with checkpoints: DEM, explicit or static FE, surface-coupled.
+# usage: fault_test.sh FDEM CASE.json MODE [LIMIT_KIB]   (CASE.json has output.checkpoint_every;
+#        LIMIT_KIB: the file-size limit of fsize, default 400)
 set -u
-fdem="$1"; case_file="$2"; mode="$3"
+fdem="$1"; case_file="$2"; mode="$3"; limit="${4:-400}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 py=/usr/bin/python3
@@ -58,15 +60,23 @@ case "$mode" in
       kill -s KILL "$pid"
       wait "$pid"; code=$?
       [ "$code" -eq 137 ] || { echo "expected exit code 137 after SIGKILL, got $code"; exit 1; }
-      # The killed file opens and every series has the same number of rows (whole rows).
+      # The killed file opens, every dataset reads and every series has whole rows.
       "$py" - "$dir/b/run.h5" <<'PY' || exit 1
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")
-rows = {len(v) for v in f["series"].values()}
-assert len(rows) == 1, rows
-for k in f["particles"]:
-    f["particles"][k]["position"][()]
-print("killed run readable:", rows.pop(), "series rows,", len(f["particles"]), "snapshots")
+n = [0]
+def read(name, o):
+    if isinstance(o, h5py.Dataset):
+        o[()]
+        n[0] += 1
+f.visititems(read)
+rows = len(f["series/time"])
+# DEM rows are written together; FE runs write dt and dt_critical once
+odd = {k: len(v) for k, v in f["series"].items() if len(v) not in (1, rows)}
+assert rows >= 2 and not odd, (rows, odd)
+outputs = [g for g in ("particles", "fields", "snapshots") if g in f]
+print("killed run readable:", n[0], "datasets,", rows, "series rows,",
+      {g: len(f[g]) for g in outputs})
 PY
     fi
     [ -e "$dir/b/checkpoint.h5" ] || { echo "no checkpoint written"; exit 1; }
@@ -76,18 +86,21 @@ PY
     ;;
   fsize)
     mkdir -p "$dir/b"
-    (trap '' XFSZ; ulimit -f 400; exec "$fdem" run "$case_file" --out "$dir/b" --quiet) 2>"$dir/b.err"
+    (trap '' XFSZ; ulimit -f "$limit"; exec "$fdem" run "$case_file" --out "$dir/b" --quiet) 2>"$dir/b.err"
     code=$?
     [ "$code" -eq 2 ] || { echo "expected exit code 2 at the file-size limit, got $code"; cat "$dir/b.err"; exit 1; }
-    grep -q "run.h5" "$dir/b.err" && grep -q "File too large" "$dir/b.err" ||
+    grep -Eq "(run|checkpoint)\.h5" "$dir/b.err" && grep -q "File too large" "$dir/b.err" ||
       { echo "message lacks the file or the reason:"; cat "$dir/b.err"; exit 1; }
     "$py" - "$dir/b/run.h5" <<'PY' || exit 1
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")
-n = min(len(v) for v in f["series"].values())
+n = len(f["series/time"][()])
 assert n >= 2, n
-f["series/time"][()]
-print("run.h5 at the size limit readable:", n, "series rows,", len(f["particles"]), "snapshots")
+outputs = [g for g in ("particles", "fields", "snapshots") if g in f]
+for g in outputs:
+    for k in f[g]:
+        f[g][k].visititems(lambda name, o: o[()] if isinstance(o, h5py.Dataset) else None)
+print("run.h5 at the size limit readable:", n, "series rows,", {g: len(f[g]) for g in outputs})
 PY
     ;;
   *) echo "unknown mode $mode"; exit 1 ;;
