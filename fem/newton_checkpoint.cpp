@@ -44,14 +44,26 @@ long long read_newton_state(const core::H5File& f, const std::string& g, NewtonS
   st.f_int = f.read_doubles_exactly(g + "/f_int", nd);
   st.du_prev = f.read_doubles_exactly(g + "/du_prev", nd);
   st.states = read_material_states(f, g, s.states().size());
-  st.t = f.read_double_attribute(g, "t");
-  st.next_dt = f.read_double_attribute(g, "next_dt");
-  st.dt_prev = f.read_double_attribute(g, "dt_prev");
+  // A damaged file: a step size that is not a positive number would make the run loop.
+  auto value = [&](const char* name, bool positive) {
+    const double v = f.read_double_attribute(g, name);
+    if (!std::isfinite(v) || (positive ? !(v > 0) : v < 0))
+      throw InputError(f.path() + ": " + g + "@" + name + " = " + core::fmt(v) + " is not " +
+                       (positive ? "a positive number" : "a number >= 0"));
+    return v;
+  };
+  st.t = value("t", false);
+  st.next_dt = value("next_dt", true);
+  st.dt_prev = value("dt_prev", false);
   const double steps = f.read_double_attribute(g, "steps");
   if (!(steps >= 0 && steps <= 1e15 && steps == std::floor(steps)))
     throw InputError(f.path() + ": " + g + "@steps = " + core::fmt(steps) + " is not a count");
+  const double next_dq = f.read_double_attribute(g, "next_dq"),
+               dq_prev = f.read_double_attribute(g, "dq_prev");
+  if (!std::isfinite(next_dq) || !std::isfinite(dq_prev))
+    throw InputError(f.path() + ": " + g + "@next_dq, dq_prev: not finite numbers");
   s.restore(st);
-  s.restore_control(f.read_double_attribute(g, "next_dq"), f.read_double_attribute(g, "dq_prev"));
+  s.restore_control(next_dq, dq_prev);
   return static_cast<long long>(steps);
 }
 

@@ -253,8 +253,8 @@ TEST(DemRestart, RefusesACheckpointThatDoesNotFitBeforeAnyWork) {
              "checkpoint format_version 99");
 }
 
-// A static checkpoint for an explicit case and the other way round, and any checkpoint for a
-// strength reduction, are refused before any work.
+// A static checkpoint for an explicit case and the other way round, a checkpoint for a
+// strength reduction, and a damaged static state are refused before any work.
 TEST(FemRestart, RefusesACheckpointOfAnotherAnalysisBeforeAnyWork) {
   const RunOptions st = options(with_checkpoints(footing(false).c_str(), 5), "static_source");
   ASSERT_EQ(run(fdem::cases::run_fem_case, st), 0);
@@ -274,6 +274,13 @@ TEST(FemRestart, RefusesACheckpointOfAnotherAnalysisBeforeAnyWork) {
   Json srm = fdem::core::load_json_file(std::string(FDEM_SOURCE_DIR) + "/cases/fe_slope/case.json");
   EXPECT_HAS(refusal(fdem::cases::run_fem_case, srm.dump(), st.out_dir + "/checkpoint.h5", "srm"),
              "does not continue from a checkpoint");
+  // A damaged static state.
+  const std::string bad = st.out_dir + "/bad_dt.h5";
+  fs::copy_file(st.out_dir + "/checkpoint.h5", bad);
+  fdem::core::H5File(bad, fdem::core::H5File::Mode::ReadWrite)
+      .attribute("/checkpoint/newton", "next_dt", -1.0);
+  EXPECT_HAS(refusal(fdem::cases::run_fem_case, footing(false), bad, "bad_dt"),
+             "/checkpoint/newton@next_dt = -1 is not a positive number");
 }
 
 }  // namespace
