@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <limits>
@@ -85,6 +87,34 @@ void write_impl(hid_t file, const std::string& fname, const std::string& path,
   if (closed < 0) h5fail(fname, "cannot write dataset " + path);
 }
 
+// The largest stored number read (a long double; fdem writes 1, 4 and 8 bytes).
+constexpr std::size_t kMaxElementBytes = 16;
+
+// The bytes of one chunk of a chunked dataset (0 otherwise), the overflow saturated: HDF5
+// allocates a chunk's buffer to read it, so a damaged file declaring chunks of gigabytes
+// (fuzz finding 8, docs/reliability.md) is refused like a damaged extent.
+hsize_t chunk_bytes(hid_t ds) {
+  const hid_t dcpl = H5Dget_create_plist(ds);
+  if (dcpl < 0) return 0;
+  hsize_t bytes = 0;
+  if (H5Pget_layout(dcpl) == H5D_CHUNKED) {
+    std::array<hsize_t, H5S_MAX_RANK> c{};
+    const int rank = H5Pget_chunk(dcpl, H5S_MAX_RANK, c.data());
+    const hid_t type = H5Dget_type(ds);
+    bytes = type >= 0 ? std::max<hsize_t>(H5Tget_size(type), 8) : 8;
+    if (type >= 0) H5Tclose(type);
+    for (int k = 0; k < rank; ++k) {
+      if (c[k] != 0 && bytes > std::numeric_limits<hsize_t>::max() / c[k]) {
+        bytes = std::numeric_limits<hsize_t>::max();
+        break;
+      }
+      bytes *= c[k];
+    }
+  }
+  H5Pclose(dcpl);
+  return bytes;
+}
+
 template <typename T>
 std::vector<T> read_impl(hid_t file, const std::string& fname, const std::string& path,
                          std::vector<std::uint64_t>* dims) {
@@ -104,7 +134,20 @@ std::vector<T> read_impl(hid_t file, const std::string& fname, const std::string
     n *= x;
   }
   H5Fget_filesize(file, &file_bytes);
-  if (too_big || n * sizeof(T) > 64 * file_bytes + (hsize_t{64} << 20)) {
+  const hsize_t limit = 64 * file_bytes + (hsize_t{64} << 20);
+  // HDF5 converts each stored element to T in buffers sized by the stored element: a damaged
+  // datatype of gigabytes per number (fuzz finding 8) sized them past any memory.
+  const hid_t type = H5Dget_type(ds);
+  const std::size_t stored = type >= 0 ? H5Tget_size(type) : 0;
+  if (type >= 0) H5Tclose(type);
+  if (stored == 0 || stored > kMaxElementBytes) {
+    H5Sclose(space);
+    H5Dclose(ds);
+    throw InputError(fname + ": dataset " + path + " stores elements of " + std::to_string(stored) +
+                     " bytes; numbers of 1 to " + std::to_string(kMaxElementBytes) +
+                     " bytes expected (a damaged file)");
+  }
+  if (too_big || n * sizeof(T) > limit || chunk_bytes(ds) > limit) {
     H5Sclose(space);
     H5Dclose(ds);
     throw InputError(fname + ": dataset " + path +
@@ -304,6 +347,15 @@ std::string H5File::read_string_attribute(const std::string& obj, const std::str
   }
   const hid_t type = H5Aget_type(a);
   const std::size_t size = H5Tget_size(type);
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(id_, &file_bytes);
+  if (size > 64 * file_bytes + (hsize_t{64} << 20)) {  // a damaged type sizing the buffer
+    H5Tclose(type);
+    H5Aclose(a);
+    H5Oclose(o);
+    throw InputError(path_ + ": attribute " + obj + "@" + name + " declares a string of " +
+                     std::to_string(size) + " bytes (a damaged file)");
+  }
   std::string s(size, '\0');
   const hid_t mt = H5Tcopy(H5T_C_S1);
   H5Tset_size(mt, size);
@@ -322,6 +374,15 @@ double H5File::read_double_attribute(const std::string& obj, const std::string& 
   if (a < 0) {
     H5Oclose(o);
     throw InputError(path_ + ": attribute " + obj + "@" + name + " not found");
+  }
+  const hid_t type = H5Aget_type(a);
+  const std::size_t stored = type >= 0 ? H5Tget_size(type) : 0;
+  if (type >= 0) H5Tclose(type);
+  if (stored == 0 || stored > kMaxElementBytes) {  // converted in a buffer of that size
+    H5Aclose(a);
+    H5Oclose(o);
+    throw InputError(path_ + ": attribute " + obj + "@" + name + " stores a number of " +
+                     std::to_string(stored) + " bytes (a damaged file)");
   }
   double v = 0;
   H5Aread(a, H5T_NATIVE_DOUBLE, &v);

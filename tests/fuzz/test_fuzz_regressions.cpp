@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "coupling/fe2/fe2_checkpoint.hpp"
+#include "dem/packing.hpp"
 #include "fem/gmsh_reader.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -107,6 +108,40 @@ TEST(FuzzRegressions, DatasetDeclaringMoreThanItsFileHoldsIsRefused) {
   const core::H5File f(p, core::H5File::Mode::Read);
   const auto m = input_error([&] { f.read_doubles("/big"); });
   EXPECT_NE(m.find("dataset /big declares more values than the file can hold"), std::string::npos)
+      << m;
+}
+
+TEST(FuzzRegressions, DatasetOfAHugeElementTypeIsRefused) {
+  // The fuzz run's packing whose /packing/history_ut stores numbers of 2147483656 bytes:
+  // HDF5 sized its conversion buffers by them (a 2 GB allocation, cleared: out of memory, or
+  // a hang past the fuzzer's time limit).
+  const auto m =
+      input_error([] { dem::load_packing(kCorpus + "packing/hdf5_huge_element_type.h5"); });
+  EXPECT_NE(m.find("stores elements of 2147483656 bytes"), std::string::npos) << m;
+}
+
+TEST(FuzzRegressions, DatasetDeclaringHugeChunksIsRefused) {
+  // Ten doubles in chunks of 2.5e8 doubles (2 GB): HDF5 allocates a whole chunk to read
+  // the ten (written by hand beside the finding above, which was a huge element type).
+  const std::string p = test::scratch("huge_chunks.h5");
+  {
+    const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[1] = {10}, max_dims[1] = {H5S_UNLIMITED}, chunk[1] = {250000000ull};
+    const hid_t space = H5Screate_simple(1, dims, max_dims);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, chunk);
+    const hid_t ds =
+        H5Dcreate2(f, "/chunked", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    EXPECT_GE(ds, 0);
+    H5Dclose(ds);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  const core::H5File f(p, core::H5File::Mode::Read);
+  const auto m = input_error([&] { f.read_doubles("/chunked"); });
+  EXPECT_NE(m.find("dataset /chunked declares more values than the file can hold"),
+            std::string::npos)
       << m;
 }
 
