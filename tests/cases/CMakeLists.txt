@@ -56,7 +56,7 @@ foreach(kind_limit fe_explicit:1000 fe_static:400 surface:400)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:fdem>
               ${CMAKE_CURRENT_SOURCE_DIR}/fault_${kind}.json ${fault} ${limit})
     set_tests_properties(FdemFault.${kind}_${fault} PROPERTIES LABELS unit TIMEOUT 180
-                         ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+                         ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
   endforeach()
 endforeach()
 # The sweep of cases/column_collapse over the aspect ratio (0.5 ... 8, about 2000 disks each,
