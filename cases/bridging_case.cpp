@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -22,6 +23,7 @@
 #include "coupling/bridging/bridging_coupling.hpp"
 #include "coupling/bridging/bridging_output.hpp"
 #include "dem/lattice_continuum.hpp"
+#include "dem/lattice_strip.hpp"
 
 namespace fdem::cases {
 namespace {
@@ -41,6 +43,7 @@ struct ZoneSpec {
 struct PulseSpec {
   double amplitude = 0, center = 0, sigma = 0, wavelength = 0, speed = 0, measure_time = 0;
   double measure_from = -1e300;
+  double reference_length = 0;
 };
 
 struct BridgingCase {
@@ -52,7 +55,7 @@ struct BridgingCase {
   dem::ContactParams contact;
   std::optional<double> skin;
   double bond_gap = 0.01;
-  bool match_lattice = true, abrupt = false;
+  bool match_lattice = true, match_strip = false, abrupt = false;
   std::string constraint = "particle", profile = "cubic";
   double w_min = 0.05, remap_fraction = 0.25;
   std::vector<ZoneSpec> zones;
@@ -145,6 +148,11 @@ BridgingCase read_case(Section& root, const std::string& case_dir) {
         s.boolean("match_lattice", true,
                   "FE elastic materials take the continuum equivalent (E, nu, rho) of "
                   "the bonded hexagonal lattice (particles.source = hexagonal)");
+    c.match_strip = s.boolean(
+        "match_strip", false,
+        "with match_lattice: the continuum of the free lattice strip (particles.hexagonal.rows "
+        "rows, dem/lattice_strip.hpp) over the height of the FE rectangle, not of the bulk "
+        "lattice: a thin strip's long waves then meet one impedance on both sides");
     c.abrupt = s.boolean("abrupt", false,
                          "baseline without overlap: no weights; the disks of the zones (a thin "
                          "band on the FE edge) are tied to the FE field");
@@ -169,6 +177,11 @@ BridgingCase read_case(Section& root, const std::string& case_dir) {
                "reported (0: not)");
     c.pulse.measure_from = s.real("measure_from", -1e300, Range::any(), "m",
                                   "R_E counts the FE nodes outside the zone with x >= this");
+    c.pulse.reference_length =
+        s.real("reference_length", 0.0, Range::non_negative(), "m",
+               "> 0: an all-FE reference bar (the rectangle mesh lengthened by this along x, "
+               "unweighted) runs alongside, and R_E is the kinetic energy of the difference of the "
+               "two FE velocity fields, which leaves out the FE strip's own dispersion (0: none)");
     s.finish();
   }
   {
@@ -282,6 +295,69 @@ double fe_kinetic_outside(const fem::ExplicitSolver& fe, const bridging::Bridgin
   return k;
 }
 
+// The all-FE reference of the wave benchmark: the FE rectangle lengthened along x, unweighted,
+// with the same pulse and step. Its velocity field minus the coupled one, on the FE nodes
+// left of the zone, is what the zone reflected: the FE strip's own dispersion (the part of
+// the initial packet that is not its discrete long-wave mode, and what lags behind) is in
+// both fields and cancels.
+struct ReferenceBar {
+  std::unique_ptr<fem::FeModel> model;
+  std::unique_ptr<fem::ExplicitSolver> solver;
+  std::vector<int> node_of;  // coupled mesh node -> reference node
+
+  ReferenceBar(const BridgingCase& c, const std::string& path, const fem::ExplicitSolver& fe,
+               double dt) {
+    if (c.mesh.generator != "rectangle")
+      throw InputError(path + ": $.pulse.reference_length needs $.mesh.generator = rectangle");
+    MeshSpec ms = c.mesh;
+    const double h = ms.rect.lx / ms.rect.nx;
+    ms.rect.nx += static_cast<int>(std::ceil(c.pulse.reference_length / h));
+    ms.rect.lx = h * ms.rect.nx;
+    model = build_fe_model(ms, c.materials, "strain", path);
+    const fem::Loads loads = build_loads(c.boundary, Vec2(0, 0), model->mesh());
+    fem::ExplicitOptions eo;
+    eo.check_dt = false;
+    solver = std::make_unique<fem::ExplicitSolver>(*model, loads, eo);
+    solver->set_time_step(dt);
+    const auto& mat = c.materials.front();
+    const double speed =
+        c.pulse.speed > 0 ? c.pulse.speed : std::sqrt(mat.E / ((1 - mat.nu * mat.nu) * mat.rho));
+    set_pulse(*solver, c.pulse, speed, mat.nu);
+    // Nodes by position (snapped to 1e-6 h): the reference mesh holds the coupled one's.
+    const auto& X = fe.model().mesh().nodes;
+    const auto& R = model->mesh().nodes;
+    auto key = [&](const Vec2& p) {
+      return std::pair{std::llround(p.x() / (1e-6 * h)), std::llround(p.y() / (1e-6 * h))};
+    };
+    std::map<std::pair<long long, long long>, int> by_position;
+    for (std::size_t b = 0; b < R.size(); ++b) by_position[key(R[b])] = static_cast<int>(b);
+    node_of.assign(X.size(), -1);
+    for (std::size_t a = 0; a < X.size(); ++a) {
+      const auto it = by_position.find(key(X[a]));
+      if (it == by_position.end())
+        throw InputError(path + ": $.pulse.reference_length: the lengthened mesh misses node " +
+                         std::to_string(a) + " of the mesh");
+      node_of[a] = it->second;
+    }
+  }
+
+  // Kinetic energy of v - v_ref on the coupled mesh's nodes outside the zone with x >= x_from.
+  double kinetic_difference(const fem::ExplicitSolver& fe, const bridging::BridgingZone& zone,
+                            double x_from) const {
+    const auto v = fe.velocity(), vr = solver->velocity();
+    const auto m = fe.nodal_mass();
+    const auto& X = fe.model().mesh().nodes;
+    double k = 0;
+    for (std::size_t a = 0; a < X.size(); ++a) {
+      if (zone.contains(X[a]) || X[a].x() < x_from) continue;
+      const auto b = static_cast<std::size_t>(node_of[a]);
+      const double dx = v[2 * a] - vr[2 * b], dy = v[2 * a + 1] - vr[2 * b + 1];
+      k += 0.5 * m[2 * a] * (dx * dx + dy * dy);
+    }
+    return k;
+  }
+};
+
 }  // namespace
 
 std::string describe_bridging_case() {
@@ -314,10 +390,15 @@ int run_bridging_case(const core::Json& root, const RunOptions& opts) {
   if (c.match_lattice) {
     if (c.particles.source != "hexagonal")
       throw InputError(path + ": $.bridging.match_lattice needs $.particles.source = hexagonal");
+    if (c.match_strip && c.mesh.generator != "rectangle")
+      throw InputError(path + ": $.bridging.match_strip needs $.mesh.generator = rectangle");
+    const dem::HexLattice lattice{c.contact.kn, c.contact.kt, c.particles.hexagonal.radius,
+                                  c.particles.density};
     dem::ContinuumEquivalent eq;
     try {
-      eq = dem::hexagonal_lattice_continuum(
-          {c.contact.kn, c.contact.kt, c.particles.hexagonal.radius, c.particles.density});
+      eq = c.match_strip
+               ? dem::hexagonal_strip_continuum(lattice, c.particles.hexagonal.rows, c.mesh.rect.ly)
+               : dem::hexagonal_lattice_continuum(lattice);
     } catch (const InputError& e) {
       throw InputError(path + ": $.contact: " + e.what());
     }
@@ -359,6 +440,8 @@ int run_bridging_case(const core::Json& root, const RunOptions& opts) {
   bo.safety = c.safety;
   bo.abrupt = c.abrupt;
   bridging::BridgingCoupling cp(dem, fe, zone, bo);
+  std::optional<ReferenceBar> ref;
+  if (c.pulse.amplitude != 0 && c.pulse.reference_length > 0) ref.emplace(c, path, fe, cp.dt());
   cp.prepare();
   check_initial_overlaps(dem, c.particles, path);
   const std::int64_t bonds = dem.bond_contacts(c.bond_gap);
@@ -395,6 +478,7 @@ int run_bridging_case(const core::Json& root, const RunOptions& opts) {
   try {
     for (std::int64_t n = 1; n <= nsteps; ++n) {
       cp.step();
+      if (ref) ref->solver->step();
       const bool s_out = n % c.series_every == 0 || n == nsteps,
                  f_out = n % c.every == 0 || n == nsteps;
       if (s_out) {
@@ -405,7 +489,9 @@ int run_bridging_case(const core::Json& root, const RunOptions& opts) {
       if (n == n_measure && c.pulse.amplitude != 0) {
         // Kinetic energy = strain energy in a travelling wave: twice the kinetic is the total.
         // e0 counts the kinetic part only of the initial packet, which carries as much strain.
-        r_e = fe_kinetic_outside(fe, zone, c.pulse.measure_from) / e0;
+        r_e = (ref ? ref->kinetic_difference(fe, zone, c.pulse.measure_from)
+                   : fe_kinetic_outside(fe, zone, c.pulse.measure_from)) /
+              e0;
         out.file().attribute("/meta", "reflection_ratio", r_e);
       }
       if (f_out) out.snapshot(fe, dem, cp);

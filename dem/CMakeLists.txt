@@ -9,5 +9,6 @@ fdem_library(dem
   dem_state_io.cpp
   dem_checkpoint.cpp
   dem_writer.cpp
-  lattice_continuum.cpp)
+  lattice_continuum.cpp
+  lattice_strip.cpp)
 target_link_libraries(fdem_dem PUBLIC fdem_core)

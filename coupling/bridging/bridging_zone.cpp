@@ -90,7 +90,9 @@ const Band* BridgingZone::band_of(const Vec2& x) const {
 double BridgingZone::dem_weight(const Vec2& x) const {
   const Band* b = band_of(x);
   if (!b) return 1.0;
-  const double xi = b->coordinate(x);
+  // With a margin the weight reaches 1 a distance dem_margin before the DEM side (5.3).
+  const double a = distance(b->fe_side, x), c = distance(b->dem_side, x) - dem_margin;
+  const double xi = c <= 0 ? 1.0 : a + c > 0 ? a / (a + c) : 0.5;
   return profile == WeightProfile::Linear ? xi : xi * xi * (3 - 2 * xi);
 }
 
@@ -152,6 +154,9 @@ void check_zone(const BridgingZone& z) {
     throw InputError(z.where + ".w_min = " + core::fmt(z.w_min) +
                      ": the mass-weight floor must be in (0, 0.5): the masses of the zone are "
                      "weighted by max(alpha, w_min), alpha in [0, 1]");
+  if (!(z.dem_margin >= 0) || !std::isfinite(z.dem_margin))
+    throw InputError(z.where + ": dem_margin = " + core::fmt(z.dem_margin) +
+                     ", must be finite and >= 0 (m)");
   if (z.bands.empty()) throw InputError(z.where + ": the zone has no band");
   for (std::size_t k = 0; k < z.bands.size(); ++k) {
     const Band& b = z.bands[k];

@@ -37,6 +37,11 @@ struct BridgingZone {
   std::vector<Band> bands;
   WeightProfile profile = WeightProfile::Cubic;
   double w_min = 0.05;
+  // Width (m) of a strip along the DEM side where alpha_DEM is already 1: xi of (5.3) with
+  // d_DEM - dem_margin. At least the largest disk radius, it puts every contact point of the
+  // disks outside the zone (within r of their centres) at weight 1, so that the affine
+  // lattice balances them (no ghost force on them, docs/theory.md §5 "Patch test").
+  double dem_margin = 0;
   std::string where = "$.bridging.zone";  // case-file path, named in error messages
 
   const Band* band_of(const Vec2& x) const;  // the first band holding x, or null

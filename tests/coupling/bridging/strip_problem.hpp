@@ -28,6 +28,7 @@ struct StripSpec {
   double zone_width = 0.1;  // each band: [dem_x0, dem_x0 + w] (and [dem_x1 - w, dem_x1])
   WeightProfile profile = WeightProfile::Cubic;
   double w_min = 0.05;
+  double dem_margin = 0;  // BridgingZone::dem_margin
   ConstraintKind constraint = ConstraintKind::Particle;
 };
 
@@ -76,6 +77,7 @@ inline BridgingZone strip_zone(const StripSpec& s) {
   BridgingZone z;
   z.profile = s.profile;
   z.w_min = s.w_min;
+  z.dem_margin = s.dem_margin;
   const double H = height(s);
   z.bands.push_back(box_band({s.dem_x0, 0}, {s.dem_x0 + s.zone_width, H}, BoxSide::Left));
   if (s.two_sided)

@@ -15,10 +15,14 @@ struct PatchResult {
   double deviation = 0;   // largest distance of a disk or node from its affine position (m)
   double ghost = 0;       // largest unbalanced force of the first step on a disk or node (N/m)
   double bond_force = 0;  // bond force of the affine state along x (N/m)
+  double ghost_free = 0;  // ... on the disks outside the zone (not tied)
 };
 
-PatchResult patch(ConstraintKind kind, double shift, int steps) {
+PatchResult patch(ConstraintKind kind, double shift, int steps,
+                  WeightProfile profile = WeightProfile::Cubic, double margin = 0) {
   StripSpec s;
+  s.profile = profile;
+  s.dem_margin = margin;
   s.constraint = kind;
   s.two_sided = true;
   s.shift = shift;
@@ -77,6 +81,7 @@ PatchResult patch(ConstraintKind kind, double shift, int steps) {
         // P.v is v_1 = v_{1/2} + dt/2 F_1 / m: the tied half-step velocity is v_1 - dt/2 a_1.
         const double g = std::hypot(P.m[i] * P.vx[i] / h - P.fx[i], P.m[i] * P.vy[i] / h - P.fy[i]);
         r.ghost = std::max(r.ghost, g);
+        if (!st.coupling->zone().contains(x_ref[i])) r.ghost_free = std::max(r.ghost_free, g);
       }
       const auto v = st.fe->velocity_half();
       const auto m = st.fe->nodal_mass();
@@ -92,6 +97,39 @@ PatchResult patch(ConstraintKind kind, double shift, int steps) {
       r.deviation = std::max(r.deviation, (Vec2(u[2 * a], u[2 * a + 1]) - affine(X[a])).norm());
   }
   return r;
+}
+
+// Where the ghost forces come from (docs/theory.md §5, "Patch test"). The disks just outside
+// the zone are free, with weight 1 at their centre, but the contact points of their bonds
+// into the zone lie inside it, weighted below 1: the affine lattice does not balance them,
+// by (1 - alpha_c) times the bond force (aligned lattice, contact point d/4 inside a zone of
+// 10 d: 1.84e-3 cubic, 2.5e-2 linear). BridgingZone::dem_margin = r moves alpha_DEM = 1 to r
+// before the DEM side: then every contact of a free disk weighs 1 and its ghost force is
+// round-off (to the lattice's geometric non-linearity, 2.9e-5 here). What remains acts on the tied
+// disks and the nodes: the lattice's contact sum and the Gauss rule integrate the weighted stress
+// differently.
+TEST(BridgingPatch, GhostForcesByWhereTheyAct) {
+  const double d = 0.01, r = 0.5 * d;
+  for (const auto prof : {WeightProfile::Cubic, WeightProfile::Linear})
+    for (const double margin : {0.0, r})
+      for (const double shift : {0.0, 0.25 * d}) {
+        const PatchResult p = patch(ConstraintKind::Particle, shift, 1, prof, margin);
+        std::printf(
+            "particle, %s, margin %.3f m, shift %.4f m: ghost %.3e of the bond force, on the free "
+            "disks %.3e\n",
+            prof == WeightProfile::Cubic ? "cubic" : "linear", margin, shift,
+            p.ghost / p.bond_force, p.ghost_free / p.bond_force);
+        if (margin > 0) {
+          // What is left on the free disks is the lattice's own geometric non-linearity: its
+          // free top and bottom rows' 60-degree bonds are stretched by d eps^2 / 6 (eps = 1e-4),
+          // 2 sin 60 eps / 6 = 2.9e-5 of the bond force, with or without a coupling.
+          EXPECT_LT(p.ghost_free, 3e-5 * p.bond_force);
+        } else if (shift == 0) {
+          const double one_minus_alpha = prof == WeightProfile::Cubic ? 1.84e-3 : 2.5e-2;
+          EXPECT_NEAR(p.ghost_free, one_minus_alpha * p.bond_force,
+                      0.02 * one_minus_alpha * p.bond_force);
+        }
+      }
 }
 
 TEST(BridgingPatch, GhostForcesOfAnAlignedAndAShiftedLattice) {
