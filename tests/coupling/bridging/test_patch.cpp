@@ -12,10 +12,11 @@ namespace fdem::bridging::test {
 namespace {
 
 struct PatchResult {
-  double deviation = 0;   // largest distance of a disk or node from its affine position (m)
-  double ghost = 0;       // largest unbalanced force of the first step on a disk or node (N/m)
-  double bond_force = 0;  // bond force of the affine state along x (N/m)
-  double ghost_free = 0;  // ... on the disks outside the zone (not tied)
+  double deviation = 0;    // largest distance of a disk or node from its affine position (m)
+  double ghost = 0;        // largest unbalanced force of the first step on a disk or node (N/m)
+  double bond_force = 0;   // bond force of the affine state along x (N/m)
+  double ghost_free = 0;   // ... on the disks outside the zone (not tied)
+  double ghost_nodes = 0;  // ... on the FE nodes
 };
 
 PatchResult patch(ConstraintKind kind, double shift, int steps,
@@ -87,6 +88,7 @@ PatchResult patch(ConstraintKind kind, double shift, int steps,
       const auto m = st.fe->nodal_mass();
       for (std::size_t d = 0; d < v.size(); ++d) {
         r.ghost = std::max(r.ghost, m[d] * std::abs(v[d]) / h);
+        r.ghost_nodes = std::max(r.ghost_nodes, m[d] * std::abs(v[d]) / h);
       }
     }
     for (std::size_t i = 0; i < P.size(); ++i)
@@ -116,9 +118,9 @@ TEST(BridgingPatch, GhostForcesByWhereTheyAct) {
         const PatchResult p = patch(ConstraintKind::Particle, shift, 1, prof, margin);
         std::printf(
             "particle, %s, margin %.3f m, shift %.4f m: ghost %.3e of the bond force, on the free "
-            "disks %.3e\n",
+            "disks %.3e, on the FE nodes %.3e\n",
             prof == WeightProfile::Cubic ? "cubic" : "linear", margin, shift,
-            p.ghost / p.bond_force, p.ghost_free / p.bond_force);
+            p.ghost / p.bond_force, p.ghost_free / p.bond_force, p.ghost_nodes / p.bond_force);
         if (margin > 0) {
           // What is left on the free disks is the lattice's own geometric non-linearity: its
           // free top and bottom rows' 60-degree bonds are stretched by d eps^2 / 6 (eps = 1e-4),
