@@ -7,8 +7,6 @@
 #include <immintrin.h>
 #pragma GCC diagnostic pop
 #endif
-#include "dem/lattice_strip.hpp"
-
 #include <Eigen/Dense>
 #include <cmath>
 #include <string>
@@ -17,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/types.hpp"
+#include "dem/lattice_strip.hpp"
 
 namespace fdem::dem {
 
