@@ -14,6 +14,7 @@ fdem_library(cases
   runout.cpp
   landslide_stages.cpp
   bench_surface.cpp
+  bench_bridging.cpp
   bridging_case.cpp
   fe2_case.cpp
   bench_fe2.cpp)

@@ -29,6 +29,7 @@ const char* kHelp =
     "  fdem bench dem [--particles 10000|100000] [--threads N]   DEM bed benchmark\n"
     "  fdem bench fem [--threads N]                             FE benchmark\n"
     "  fdem bench surface [--threads N]                         FE-DEM surface coupling\n"
+    "  fdem bench bridging [--threads N]                        FE-DEM bridging zone\n"
     "  fdem bench fe2 [--threads N]                             FE2 RVE solves\n"
     "  fdem describe [dem|fem|surface|bridging|fe2|all]   Prints every case-file parameter "
     "(markdown)\n"
@@ -140,8 +141,11 @@ int main(int argc, char** argv) {
       if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
       if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
       if (what == "surface") return fdem::cases::bench_surface(argc - 3, argv + 3);
+      if (what == "bridging") return fdem::cases::bench_bridging(argc - 3, argv + 3);
       if (what == "fe2") return fdem::cases::bench_fe2(argc - 3, argv + 3);
-      std::fputs("usage: fdem bench dem|fem [options]   (fdem bench dem --help)\n", stdout);
+      std::fputs(
+          "usage: fdem bench dem|fem|surface|bridging|fe2 [options]   (fdem bench dem --help)\n",
+          stdout);
       return what == "--help" ? 0 : 1;
     }
     std::fprintf(stderr, "fdem: unknown command '%s'\n%s", cmd.c_str(), kHelp);

@@ -27,6 +27,7 @@ int run_bridging_case(const core::Json& root, const RunOptions& opts);  // FE + 
 int bench_dem(int argc, char** argv);
 int bench_fem(int argc, char** argv);
 int bench_surface(int argc, char** argv);
+int bench_bridging(int argc, char** argv);  // bridging zone (docs/theory.md §5)
 int bench_fe2(int argc, char** argv);
 
 // `fdem describe`: appends the parameter reference of a case kind (markdown).
