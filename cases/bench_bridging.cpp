@@ -47,7 +47,7 @@ void usage() {
 }
 
 constexpr double kR = 0.005, kKn = 1e6, kRho = 2500;
-constexpr int kRows = 100, kColumns = 1006;  // 100,098 disks
+constexpr int kRows = 100, kColumns = 1006;  // 100,097 disks
 
 struct Problem {
   std::unique_ptr<fem::FeModel> model;
