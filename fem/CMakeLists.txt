@@ -22,5 +22,8 @@ fdem_library(fem
   explicit_checkpoint.cpp
   fe_output.cpp
   gmsh_reader.cpp
-  elastic_kernel.cpp)
+  elastic_kernel.cpp
+  second_gradient_law.cpp
+  second_gradient_element.cpp
+  second_gradient.cpp)
 target_link_libraries(fdem_fem PUBLIC fdem_core)

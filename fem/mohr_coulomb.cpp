@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "core/error.hpp"
 
 namespace fdem::fem {
 namespace {
@@ -40,6 +43,23 @@ MohrCoulomb::MohrCoulomb(const MohrCoulombParams& p) : prm_(p) {
   eta_bar_ = match_eta(p.dilatancy_deg);
   const double apex = eta_ > 0 ? xi_ * p.cohesion / eta_ : std::numeric_limits<double>::infinity();
   sigma_t_ = p.tension_cutoff < 0 ? apex : std::min(p.tension_cutoff, apex);
+  kappa_rate_ = std::sqrt(1.0 / 3.0 + 2.0 * eta_bar_ * eta_bar_ / 9.0);
+  if (!(p.softening_modulus <= 0))
+    throw InputError("mohr_coulomb: softening_modulus must be <= 0 (got " +
+                     std::to_string(p.softening_modulus) + ")");
+  if (!(p.residual_cohesion >= 0 && p.residual_cohesion <= p.cohesion))
+    throw InputError(
+        "mohr_coulomb: residual_cohesion must be in [0, cohesion = " + std::to_string(p.cohesion) +
+        "] (got " + std::to_string(p.residual_cohesion) + ")");
+  // eq. 3.33: the local return needs a positive denominator (softening not too steep).
+  if (!(G_ + K_ * eta_ * eta_bar_ + xi_ * kappa_rate_ * p.softening_modulus > 0))
+    throw InputError("mohr_coulomb: softening_modulus " + std::to_string(p.softening_modulus) +
+                     " is too steep; it must exceed -(G + K eta eta_bar) / (xi k) = " +
+                     std::to_string(-(G_ + K_ * eta_ * eta_bar_) / (xi_ * kappa_rate_)) + " Pa");
+}
+
+double MohrCoulomb::cohesion(double kappa) const {
+  return std::max(prm_.residual_cohesion, prm_.cohesion + prm_.softening_modulus * kappa);
 }
 
 Mat3 MohrCoulomb::elastic_tangent() const {
@@ -71,35 +91,47 @@ MaterialResponse MohrCoulomb::update(const Mat2& dH, const MaterialState& conv,
   const Vec4M s_tr = sig_tr - p_tr * kOne;
   const double a = s_tr.norm();  // ||s*||, sqrt(J2*) = a / sqrt 2
   const double q_tr = a / kS2;
-  const double c = prm_.cohesion;
+  // Cohesion of the converged state (eq. 3.32) and the cut-off it implies.
+  const double c = cohesion(conv.eq_plastic_strain);
+  double sigma_t = sigma_t_;
+  if (c != prm_.cohesion && eta_ > 0)
+    sigma_t =
+        prm_.tension_cutoff < 0 ? xi_ * c / eta_ : std::min(prm_.tension_cutoff, xi_ * c / eta_);
+  // Softening slope of this step: none once the residual cohesion is reached.
+  double Hc = c > prm_.residual_cohesion ? prm_.softening_modulus : 0.0;
   const double tol = 1e-12 * (std::abs(xi_ * c) + std::abs(p_tr) + q_tr + 1e-300);
   const double f1 = q_tr + eta_ * p_tr - xi_ * c;
-  const double f2 = p_tr - sigma_t_;
+  const double f2 = p_tr - sigma_t;
   const Vec4M n = a > 0 ? Vec4M(s_tr / a) : Vec4M::Zero();
 
   int regime = 0;
   double p = p_tr, q = q_tr, dgam = 0;
   if (f1 > tol || f2 > tol) {
     bool done = false;
-    if (f1 > tol) {  // return to the cone (eq. 8.9x: dgam = f1 / (G + K eta eta_bar))
-      dgam = f1 / (G_ + K_ * eta_ * eta_bar_);
+    if (f1 > tol) {  // return to the cone (eq. 3.33: dgam = f1 / (G + K eta eta_bar + xi k H_c))
+      dgam = f1 / (G_ + K_ * eta_ * eta_bar_ + xi_ * kappa_rate_ * Hc);
+      if (Hc != 0 && c + Hc * kappa_rate_ * dgam < prm_.residual_cohesion) {
+        // The step reaches the residual cohesion: return to the residual cone.
+        Hc = 0;
+        dgam = (q_tr + eta_ * p_tr - xi_ * prm_.residual_cohesion) / (G_ + K_ * eta_ * eta_bar_);
+      }
       const double qq = q_tr - G_ * dgam, pp = p_tr - K_ * eta_bar_ * dgam;
-      if (qq >= 0 && pp <= sigma_t_ + tol) {
+      if (qq >= 0 && pp <= sigma_t + tol) {
         p = pp;
         q = qq;
         regime = 1;
         done = true;
       }
     }
-    if (!done && f2 > tol && q_tr + eta_ * sigma_t_ - xi_ * c <= tol) {
-      p = sigma_t_;
+    if (!done && f2 > tol && q_tr + eta_ * sigma_t - xi_ * c <= tol) {
+      p = sigma_t;
       q = q_tr;
       regime = 2;
       done = true;  // cut-off: p = sigma_t, s = s*
     }
     if (!done) {  // corner of cone and cut-off (the apex if the radius is zero)
-      p = sigma_t_;
-      q = std::max(0.0, xi_ * c - eta_ * sigma_t_);
+      p = sigma_t;
+      q = std::max(0.0, xi_ * c - eta_ * sigma_t);
       dgam = (q_tr - q) / G_;
       regime = 3;
     }
@@ -133,7 +165,7 @@ MaterialResponse MohrCoulomb::update(const Mat2& dH, const MaterialState& conv,
         const Vec4M v = kS2 * G_ * n + K_ * eta_ * kOne;
         D = K_ * kOne * kOne.transpose() + 2 * G_ * (1 - kS2 * G_ * dgam / a) * Idev +
             2 * kS2 * G_ * G_ * dgam / a * n * n.transpose() -
-            u * v.transpose() / (G_ + K_ * eta_ * eta_bar_);
+            u * v.transpose() / (G_ + K_ * eta_ * eta_bar_ + xi_ * kappa_rate_ * Hc);
         break;
       }
       case 2:

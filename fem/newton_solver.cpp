@@ -55,28 +55,31 @@ struct NewtonSolver::LinearSolver {
   }
 };
 
-NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options)
+NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options,
+                           const SecondGradient* second_gradient)
     : model_(&model),
+      sg_(second_gradient),
       loads_(model, loads),
       opt_(options),
       dt_(options.dt),
       tangent_(model, loads_.free_index()),
       lin_(std::make_unique<LinearSolver>()) {
+  setup_dofs();
   if (!loads.absorbing.empty())
     throw InputError(
         "absorbing boundaries act on the velocity: explicit dynamics only, not the "
         "quasi-static Newton solver");
   if (opt_.dt_max <= 0) opt_.dt_max = opt_.dt;
-  const int nd = model.n_dofs();
+  const int nd = nd_;
   u_.assign(nd, 0.0);
-  u_trial_ = fint_ = fint_conv_ = fext_ = dfext_ = du_prev_ = u_;
+  u_trial_ = fint_ = fint_conv_ = fext_ = dfext_ = du_prev_ = x_work_ = u_;
   conv_.assign(model.n_points(), MaterialState{});
   trial_ = conv_;
   tangents_.assign(model.n_points(), Mat3::Zero());
   if (!opt_.control_weights.empty()) {
-    if (static_cast<int>(opt_.control_weights.size()) != nd)
+    if (static_cast<int>(opt_.control_weights.size()) != model.n_dofs())
       throw InputError("displacement control: " + std::to_string(opt_.control_weights.size()) +
-                       " weights for " + std::to_string(nd) + " dofs");
+                       " weights for " + std::to_string(model.n_dofs()) + " dofs");
     if (!(opt_.control_increment != 0))
       throw InputError("displacement control: the increment must not be 0");
     if (opt_.control_max <= 0) opt_.control_max = std::abs(opt_.control_increment);
@@ -95,12 +98,53 @@ NewtonSolver::NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptio
   }
   for (const auto& m : model.materials())
     lin_->symmetric = lin_->symmetric && m->symmetric_tangent();
+  // The enlarged system of the mixed element is a saddle point (zero lambda block): LU.
+  if (sg_) lin_->symmetric = false;
   for (const CostlyMaterial* m : model.costly_materials())
     tangent_on_demand_ = tangent_on_demand_ || m->tangent_on_demand();
   expensive_ = !model.costly_materials().empty();
 }
 
 NewtonSolver::~NewtonSolver() = default;
+
+// The dofs of the solver: the displacements, then (second-gradient model) psi and lambda,
+// all free (docs/theory.md §3 "Second-gradient regularization": natural conditions on psi, no
+// double forces).
+void NewtonSolver::setup_dofs() {
+  const int nb = model_->n_dofs();
+  nd_ = nb;
+  fidx_ = loads_.free_index();
+  n_free_ = loads_.n_free();
+  if (!sg_) return;
+  if (sg_->n_base() != nb)
+    throw InputError("second-gradient model: built for another model (" +
+                     std::to_string(sg_->n_base()) + " displacement dofs, " + std::to_string(nb) +
+                     " here)");
+  nd_ = sg_->n_total();
+  fidx_.resize(nd_);
+  for (int d = nb; d < nd_; ++d) fidx_[d] = n_free_++;
+  // K_sg on the free dofs (eq. 3.26): fixed; added to the material tangent at each solve.
+  std::vector<Eigen::Triplet<double>> t;
+  const auto& K = sg_->matrix();
+  for (int col = 0; col < K.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it)
+      if (fidx_[it.row()] >= 0 && fidx_[col] >= 0)
+        t.emplace_back(fidx_[it.row()], fidx_[col], it.value());
+  sg_ff_.resize(n_free_, n_free_);
+  sg_ff_.setFromTriplets(t.begin(), t.end());
+}
+
+// The internal force of the iterate u_n + du (every dof), with the Gauss-point tangents if
+// asked for: the material's on u, plus K_sg x of the second-gradient part (eq. 3.26).
+int NewtonSolver::internal_force_of(std::span<const double> du, std::span<Mat3> tangents) {
+  const int failed = fem::internal_force(*model_, du, conv_, trial_, fint_, buf_, tangents);
+  if (sg_) {
+    std::fill(fint_.begin() + model_->n_dofs(), fint_.end(), 0.0);
+    for (int d = 0; d < nd_; ++d) x_work_[d] = u_[d] + du[d];
+    sg_->add_force(x_work_, fint_);
+  }
+  return failed;
+}
 
 bool NewtonSolver::controlled() const {
   // Once a controlled step is accepted (dq_prev_ != 0) control stays on, also when the load
@@ -179,8 +223,8 @@ enum class NewtonSolver::Verdict { Iterate, Converged, Stalled, Cut };
 
 bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
   using Clock = std::chrono::steady_clock;
-  const int nd = model_->n_dofs();
-  Attempt a(nd, loads_.n_free(), dq != 0);
+  const int nd = nd_;
+  Attempt a(nd, n_free_, dq != 0);
   a.t_new = t_ + dt;
   load_at(a.t_new, a.control, fext_);
   a.q_target = a.control ? control_value() + dq : 0.0;
@@ -236,9 +280,9 @@ bool NewtonSolver::load_unchanged(Attempt& a) {
   loads_.external_force(t_, f_conv);
   if (f_conv != fext_) return false;
   // The residual of the converged state, for the report.
-  const auto& fidx = loads_.free_index();
+  const auto& fidx = fidx_;
   double r2 = 0, fe = 0, fi = 0;
-  for (int d = 0; d < model_->n_dofs(); ++d) {
+  for (int d = 0; d < nd_; ++d) {
     fi += fint_conv_[d] * fint_conv_[d];
     if (fidx[d] >= 0) {
       const double r = fext_[d] - fint_conv_[d];
@@ -262,19 +306,19 @@ bool NewtonSolver::load_unchanged(Attempt& a) {
 // Controlled steps: the load direction dF_ext/dt at the iterate's load level (one-sided:
 // the tables are piecewise linear, and a step moves forward in t before a limit point).
 void NewtonSolver::load_direction(Attempt& a) {
-  const auto& fidx = loads_.free_index();
+  const auto& fidx = fidx_;
   const double h = load_derivative_step(opt_.t_end);
   load_at(a.t_new + h, a.control, dfext_);
-  for (int d = 0; d < model_->n_dofs(); ++d)
+  for (int d = 0; d < nd_; ++d)
     if (fidx[d] >= 0) a.b[fidx[d]] = (dfext_[d] - fext_[d]) / h;
 }
 
 // c . u of the iterate plus c . (v on the free dofs).
 double NewtonSolver::control_of(const Eigen::VectorXd& v) const {
-  const auto& fidx = loads_.free_index();
+  const auto& fidx = fidx_;
   const std::vector<double>& c = opt_.control_weights;
   double q = 0;
-  for (int d = 0; d < model_->n_dofs(); ++d)
+  for (int d = 0; d < nd_; ++d)
     if (c[d] != 0) q += c[d] * (fidx[d] >= 0 ? v[fidx[d]] : 0.0);
   return q;
 }
@@ -285,8 +329,14 @@ bool NewtonSolver::solve_linear(Attempt& a, const char* what) {
   using Clock = std::chrono::steady_clock;
   const auto t1 = Clock::now();
   tangent_.assemble(tangents_);
+  if (sg_) {
+    // The material tangent (displacement rows first) plus K_sg (eq. 3.26).
+    Eigen::SparseMatrix<double> Ku = tangent_.matrix();
+    Ku.conservativeResize(n_free_, n_free_);
+    k_full_ = Ku + sg_ff_;
+  }
   const auto t2 = Clock::now();
-  bool ok = lin_->solve(tangent_.matrix(), a.R, a.x);
+  bool ok = lin_->solve(sg_ ? k_full_ : tangent_.matrix(), a.R, a.x);
   if (ok && a.control) {
     // The load direction with the same factorization: b <- K^-1 dF_ext/dt.
     load_direction(a);
@@ -308,8 +358,8 @@ bool NewtonSolver::solve_linear(Attempt& a, const char* what) {
 bool NewtonSolver::predict(Attempt& a, double dt, double dq) {
   using Clock = std::chrono::steady_clock;
   const FeModel& m = *model_;
-  const auto& fidx = loads_.free_index();
-  const int nd = m.n_dofs();
+  const auto& fidx = fidx_;
+  const int nd = nd_;
   const auto& pd = loads_.prescribed_dofs();
   for (std::size_t i = 0; i < pd.size(); ++i)
     a.w[pd[i]] = loads_.displacement(i, a.t_new) - u_[pd[i]];
@@ -322,7 +372,7 @@ bool NewtonSolver::predict(Attempt& a, double dt, double dq) {
   } else if (a.control) {
     // Tangent predictor along the load direction: K b = dF_ext/dt at u_n, dt = dq / (c . b);
     // the residual of the converged state (R) is corrected in the first iteration.
-    if (fem::internal_force(m, a.du, conv_, trial_, fint_, buf_, tangents_)) return false;
+    if (internal_force_of(a.du, tangents_)) return false;
     a.R.setZero();
     if (!solve_linear(a, "predictor")) return false;
     const double cb = control_of(a.b);
@@ -343,8 +393,12 @@ bool NewtonSolver::predict(Attempt& a, double dt, double dq) {
     for (int d = 0; d < nd; ++d) u_trial_[d] += fidx[d] >= 0 ? f * du_prev_[d] : a.w[d];
   } else {
     const auto t0 = Clock::now();
-    if (fem::internal_force(m, a.du, conv_, trial_, fint_, buf_, tangents_)) return false;
+    if (internal_force_of(a.du, tangents_)) return false;
     elastic_force(m, a.w, a.g, buf_, tangents_);
+    if (sg_) {
+      std::fill(a.g.begin() + m.n_dofs(), a.g.end(), 0.0);
+      sg_->add_force(a.w, a.g);
+    }
     for (int d = 0; d < nd; ++d)
       if (fidx[d] >= 0) a.R[fidx[d]] = fext_[d] - fint_[d] - a.g[d];
     t_asm_ = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -361,12 +415,10 @@ bool NewtonSolver::predict(Attempt& a, double dt, double dq) {
 // Internal force and residual of the iterate (R on the free dofs); false: some material
 // point failed or the residual is not finite.
 bool NewtonSolver::residual(Attempt& a, bool with_tangent) {
-  const FeModel& m = *model_;
-  const auto& fidx = loads_.free_index();
+  const auto& fidx = fidx_;
   if (a.control) load_at(a.t_new, true, fext_);  // the load level moves with the iterate
   const int failed =
-      fem::internal_force(m, a.du, conv_, trial_, fint_, buf_,
-                          with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
+      internal_force_of(a.du, with_tangent ? std::span<Mat3>(tangents_) : std::span<Mat3>{});
   if (failed) {
     if (log)
       log("t=" + std::to_string(a.t_new) + ": " + std::to_string(failed) +
@@ -374,7 +426,7 @@ bool NewtonSolver::residual(Attempt& a, bool with_tangent) {
     return false;
   }
   double r2 = 0, fe = 0, fi = 0;
-  for (int d = 0; d < m.n_dofs(); ++d) {
+  for (int d = 0; d < nd_; ++d) {
     fi += fint_[d] * fint_[d];
     if (fidx[d] >= 0) {
       const double r = fext_[d] - fint_[d];
@@ -453,11 +505,10 @@ NewtonSolver::Verdict NewtonSolver::stop(Attempt& a, const std::string& why) {
 // the load level of a controlled step, and the relative size of the correction. t0: start
 // of the iteration (assembly timing).
 bool NewtonSolver::correct(Attempt& a, std::chrono::steady_clock::time_point t0) {
-  const FeModel& m = *model_;
-  const auto& fidx = loads_.free_index();
-  const int nd = m.n_dofs();
+  const auto& fidx = fidx_;
+  const int nd = nd_;
   if (tangent_on_demand_) {
-    const int failed_tangent = fem::internal_force(m, a.du, conv_, trial_, fint_, buf_, tangents_);
+    const int failed_tangent = internal_force_of(a.du, tangents_);
     if (failed_tangent) {
       if (log)
         log("t=" + std::to_string(a.t_new) + ": " + std::to_string(failed_tangent) +
@@ -526,7 +577,7 @@ NewtonStepReport NewtonSolver::step() {
 #pragma omp parallel for schedule(dynamic, 1) if (expensive_)
         for (int k = 0; k < np; ++k) m.material(m.point_element(k)).commit(trial_[k], conv_[k]);
       }
-      for (int d = 0; d < m.n_dofs(); ++d) du_prev_[d] = u_trial_[d] - u_[d];
+      for (int d = 0; d < nd_; ++d) du_prev_[d] = u_trial_[d] - u_[d];
       dt_prev_ = dt;
       dq_prev_ = to_end ? weighted_sum(opt_.control_weights, u_trial_) - control_value() : dq;
       u_ = u_trial_;

@@ -18,6 +18,7 @@
 #include "fem/assembly.hpp"
 #include "fem/loads.hpp"
 #include "fem/model.hpp"
+#include "fem/second_gradient.hpp"
 
 namespace fdem::fem {
 
@@ -91,7 +92,11 @@ struct NewtonState {
 
 class NewtonSolver {
  public:
-  NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options);
+  // second_gradient (optional, kept by the caller): the mixed second-gradient model of
+  // docs/theory.md §3 "Second-gradient regularization"; the solver's unknowns are then u, psi and
+  // lambda.
+  NewtonSolver(const FeModel& model, const Loads& loads, NewtonOptions options,
+               const SecondGradient* second_gradient = nullptr);
   ~NewtonSolver();
   NewtonSolver(const NewtonSolver&) = delete;
   NewtonSolver& operator=(const NewtonSolver&) = delete;
@@ -108,9 +113,16 @@ class NewtonSolver {
   void run(const std::function<void(const NewtonStepReport&)>& on_step = {});
 
   double time() const { return t_; }
-  std::span<const double> displacement() const { return u_; }
+  std::span<const double> displacement() const {
+    return std::span<const double>(u_).first(model_->n_dofs());
+  }
+  // All unknowns of the converged state: u, then psi and lambda of a second-gradient model.
+  std::span<const double> unknowns() const { return u_; }
+  const SecondGradient* second_gradient() const { return sg_; }
   // Internal force of the converged state: on prescribed dofs these are the reactions.
-  std::span<const double> internal_force() const { return fint_conv_; }
+  std::span<const double> internal_force() const {
+    return std::span<const double>(fint_conv_).first(model_->n_dofs());
+  }
   std::span<const MaterialState> states() const { return conv_; }
   // Initial (e.g. geostatic) states; call before the first step.
   std::span<MaterialState> initial_states() { return conv_; }
@@ -158,8 +170,16 @@ class NewtonSolver {
   // F_ext at load level t; controlled (after control_from), extended linearly below it.
   void load_at(double t, bool control, std::vector<double>& f);
 
+  void setup_dofs();
+  int internal_force_of(std::span<const double> du, std::span<Mat3> tangents);
+
   const FeModel* model_;
+  const SecondGradient* sg_ = nullptr;
   AssembledLoads loads_;
+  int nd_ = 0, n_free_ = 0;                     // all unknowns, and the free ones
+  std::vector<int> fidx_;                       // free index of every unknown (-1: prescribed)
+  Eigen::SparseMatrix<double> sg_ff_, k_full_;  // K_sg on the free dofs; K + K_sg
+  std::vector<double> x_work_;
   NewtonOptions opt_;
   double t_ = 0, dt_;
   double dq_ = 0, dq_prev_ = 0;  // displacement control: next and last accepted dq

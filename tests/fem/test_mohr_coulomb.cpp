@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/error.hpp"
+#include "fem/mesh_generators.hpp"
 #include "fem/mohr_coulomb.hpp"
+#include "fem/newton_solver.hpp"
 
 using namespace fdem;
 using namespace fdem::fem;
@@ -158,4 +161,98 @@ TEST(MohrCoulomb, PlaneStrainMatchCoefficients) {
   const MohrCoulomb m(soil(30, 0));
   EXPECT_NEAR(m.eta(), 3 / std::sqrt(3.0) / std::sqrt(13.0), 1e-14);
   EXPECT_NEAR(m.xi(), 3 / std::sqrt(13.0), 1e-14);
+}
+
+namespace {
+// Closed-form simple-shear response of the softening model with phi = 0 (docs/theory.md
+// eq. 3.34): tau = G gamma up to c0, then tau = c0 + h (G gamma - c0) / (G + h) with
+// h = H_c / sqrt 3 (kappa = gamma_p / sqrt 3 in simple shear), down to c_res.
+double shear_closed_form(const MohrCoulombParams& p, double gamma) {
+  const double G = p.E / (2 * (1 + p.nu)), h = p.softening_modulus / std::sqrt(3.0);
+  if (G * gamma <= p.cohesion) return G * gamma;
+  return std::max(p.residual_cohesion, p.cohesion + h * (G * gamma - p.cohesion) / (G + h));
+}
+MohrCoulombParams softening_soil() {
+  MohrCoulombParams p = soil(0, 0);
+  p.softening_modulus = -2e6;
+  p.residual_cohesion = 4e3;
+  return p;
+}
+}  // namespace
+
+TEST(MohrCoulomb, SofteningFollowsTheClosedFormInSimpleShear) {
+  const MohrCoulombParams p = softening_soil();
+  const MohrCoulomb m(p);
+  MaterialState c, t;
+  double gamma = 0, worst = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double dg = 2e-5;
+    m.update(grad(Vec3(0, 0, dg)), c, t, false);
+    gamma += dg;
+    worst = std::max(worst, std::abs(t.stress[2] - shear_closed_form(p, gamma)));
+    c = t;
+  }
+  std::printf("softening simple shear to gamma = %.3f: max |tau - closed form| = %.2e Pa\n", gamma,
+              worst);
+  EXPECT_NEAR(t.stress[2], p.residual_cohesion, 1e-9 * p.cohesion);  // the residual is reached
+  EXPECT_LT(worst, 1e-9 * p.cohesion);
+}
+
+TEST(MohrCoulomb, SofteningTangentIsConsistent) {
+  MohrCoulombParams p = soil(30, 10);
+  p.softening_modulus = -5e5;
+  const MohrCoulomb m(p);
+  MaterialState c = isotropic(-1e5);
+  MaterialState t;
+  m.update(grad(Vec3(0, 0, 0.01)), c, t, false);  // yield and soften once
+  ASSERT_EQ(t.regime, 1);
+  ASSERT_LT(m.cohesion(t.eq_plastic_strain), p.cohesion);
+  check_tangent(m, t, Vec3(1e-4, -2e-4, 3e-3), 1);
+}
+
+TEST(MohrCoulomb, SofteningRejectsBadParameters) {
+  MohrCoulombParams p = soil(0, 0);
+  p.softening_modulus = 1e5;
+  EXPECT_THROW(MohrCoulomb{p}, InputError);
+  p.softening_modulus = -1e9;  // steeper than -(G + K eta eta_bar) / (xi k)
+  EXPECT_THROW(MohrCoulomb{p}, InputError);
+  p.softening_modulus = -1e5;
+  p.residual_cohesion = 2 * p.cohesion;
+  EXPECT_THROW(MohrCoulomb{p}, InputError);
+}
+
+TEST(MohrCoulomb, OneElementSofteningResponseAndQuadraticNewton) {
+  // One Q8 in simple shear: u_y = 0 everywhere, bottom fixed, top u_x = gamma_max t; the
+  // reaction at the top is tau(gamma) of the closed form (up to gamma = 5e-3, before the
+  // residual cohesion), Newton converges in few iterations (consistent tangent).
+  const MohrCoulombParams p = softening_soil();
+  RectangleSpec rs;
+  rs.type = ElementType::Q8;
+  FeModel model(rectangle_mesh(rs), Integration::Default, {std::make_shared<MohrCoulomb>(p)});
+  Loads loads;
+  std::vector<int> all(model.n_nodes());
+  for (int n = 0; n < model.n_nodes(); ++n) all[n] = n;
+  loads.dirichlet.push_back({all, 1, false, TimeFunction::constant(0)});
+  loads.dirichlet.push_back(
+      {model.mesh().node_sets.at("bottom"), 0, false, TimeFunction::constant(0)});
+  loads.dirichlet.push_back(
+      {model.mesh().node_sets.at("top"), 0, false, TimeFunction::ramp(5e-3, 1)});
+  NewtonOptions o;
+  o.dt = 0.05;
+  o.tol_residual = o.tol_displacement = 1e-10;
+  NewtonSolver s(model, loads, o);
+  double worst = 0;
+  int most = 0;
+  while (!s.finished()) {
+    const auto r = s.step();
+    most = std::max(most, r.iterations);
+    double fx = 0;
+    for (int n : model.mesh().node_sets.at("top")) fx += s.internal_force()[2 * n];
+    worst = std::max(worst, std::abs(fx - shear_closed_form(p, 5e-3 * s.time())));
+  }
+  std::printf(
+      "one-element softening: max |reaction - closed form| = %.2e Pa, at most %d iterations\n",
+      worst, most);
+  EXPECT_LT(worst, 1e-8 * p.cohesion);
+  EXPECT_LE(most, 4);
 }
