@@ -42,8 +42,9 @@ struct Fe2Spec {
   double t_end = 1;
   NewtonOptions newton;
   bool log_iterations = false;
-  ControlSpec control;        // static.control
-  fe2::SettleOptions settle;  // rve.settle
+  ControlSpec control;                 // static.control
+  SecondGradientSpec second_gradient;  // static.second_gradient (macro model)
+  fe2::SettleOptions settle;           // rve.settle
   // rve
   fe2::RveSourceOptions source;  // its file as written (relative to the case file)
   fe2::RveMaterialOptions rve;
@@ -326,8 +327,15 @@ Fe2Spec read_case(Section& root, std::span<const MaterialModel> extra) {
     d.max_iterations = 15;
     d.tol_residual = 1e-3;
     d.tol_displacement = 1e-3;
-    c.newton = read_static_section(root, d, c.log_iterations, c.control,
-                                   " (an RVE stress carries its relaxation error)");
+    c.newton =
+        read_static_section(root, d, c.log_iterations, c.control,
+                            " (an RVE stress carries its relaxation error)", &c.second_gradient);
+    // The mixed element is Q8 only: refused here, before any RVE is prepared.
+    if (c.second_gradient.enabled && c.mesh.generator != "gmsh" && c.mesh.element != "Q8")
+      throw InputError(c.second_gradient.where +
+                       ": the second-gradient model needs Q8 elements; "
+                       "the mesh has " +
+                       c.mesh.element);
   }
   {
     Section s = root.child("output", false, "what to write");
@@ -473,7 +481,8 @@ int run_fe2_case(const core::Json& root, const RunOptions& opts) {
   NewtonOptions no = c.newton;
   no.t_end = c.t_end;
   apply_control(c.control, model->mesh(), no);
-  NewtonSolver solver(*model, loads, no);
+  const auto second_gradient = make_second_gradient(c.second_gradient, *model);
+  NewtonSolver solver(*model, loads, no, second_gradient.get());
   if (c.log_iterations)
     solver.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   mat->attach(*model, solver.initial_states());

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "cases/memory_checks.hpp"
 #include "core/error.hpp"
@@ -115,7 +116,9 @@ MeshSpec read_mesh_section(Section& root) {
           m.text("file", std::nullopt, "gmsh: .msh file (4.1 ASCII), relative to the case file");
     for (auto& b : m.children("sets", false,
                               "extra node and edge sets: nodes inside an axis-aligned box "
-                              "(and the boundary edges whose nodes all are)")) {
+                              "(and the boundary edges whose nodes all are); also an element "
+                              "set of the elements whose corner centroid is inside (for a "
+                              "material's elements)")) {
       BoxSet bs;
       bs.name = b.text("name", std::nullopt, "set name");
       bs.box = b.reals("box", 4, std::nullopt, Range::any(), "m", "[x_min, y_min, x_max, y_max]");
@@ -171,6 +174,23 @@ std::vector<MaterialSpec> read_materials_section(Section& root,
                  "Mohr-Coulomb: mean-stress tension cut-off; < 0 puts it at the cone apex");
       if (!s.describing() && p.dilatancy_deg > p.friction_deg)
         s.fail("dilatancy_deg", "must not exceed friction_deg = " + std::to_string(p.friction_deg));
+      p.softening_modulus = s.real(
+          "softening_modulus", 0.0,
+          Range{-std::numeric_limits<double>::infinity(), 0, false, false}, "Pa",
+          "Mohr-Coulomb: dc/dkappa, linear cohesion softening with the accumulated plastic strain "
+          "kappa (docs/theory.md eq. 3.32; 0: perfect plasticity); a softening material needs "
+          "static.second_gradient for mesh-independent bands");
+      p.residual_cohesion = s.real("residual_cohesion", 0.0, Range::non_negative(), "Pa",
+                                   "Mohr-Coulomb: cohesion softening stops at this value");
+      if (!s.describing() && p.residual_cohesion > p.cohesion)
+        s.fail("residual_cohesion", "must not exceed cohesion = " + std::to_string(p.cohesion));
+      if (!s.describing() && p.softening_modulus < 0) {
+        try {
+          const MohrCoulomb check(p);
+        } catch (const InputError& e) {
+          s.fail("softening_modulus", e.what());
+        }
+      }
     }
     s.finish();
     out.push_back(mt);
@@ -269,7 +289,8 @@ std::vector<Probe> make_probes(const std::vector<ProbeSpec>& specs, const Mesh& 
 }
 
 NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& log_iterations,
-                                  ControlSpec& control, const std::string& residual_help) {
+                                  ControlSpec& control, const std::string& residual_help,
+                                  SecondGradientSpec* second_gradient) {
   Section s = root.child("static", false, "quasi-static Newton-Raphson settings");
   NewtonOptions o = d;
   o.dt = s.real("dt", d.dt, Range::positive(), "s", "first load step (pseudo-time)");
@@ -329,8 +350,34 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
                          "the run ends once the controlled displacement passes this value");
     k.finish();
   }
+  if (second_gradient) {
+    SecondGradientSpec& g = *second_gradient;
+    g.enabled = s.has("second_gradient");
+    Section k = s.child(
+        "second_gradient", false,
+        "local second-gradient regularization (mixed Q8 element of Matsushima et al. 2002; "
+        "docs/theory.md): adds an internal length to the material model so that shear bands "
+        "have a width of their own, not the mesh's; Q8 meshes only");
+    g.where = k.file() + ": " + k.path();
+    const bool required = g.enabled || k.describing();
+    g.modulus = k.real("modulus", required ? std::nullopt : std::optional<double>(0.0),
+                       Range::positive(), "N",
+                       "second-gradient modulus D (double stress D grad psi, eq. 3.23): internal "
+                       "length sqrt(D/E); a linear-softening band is 2 pi sqrt(D/|H|) wide");
+    k.finish();
+  }
   s.finish();
   return o;
+}
+
+std::unique_ptr<fem::SecondGradient> make_second_gradient(const SecondGradientSpec& spec,
+                                                          const FeModel& model) {
+  if (!spec.enabled) return nullptr;
+  try {
+    return std::make_unique<fem::SecondGradient>(model, fem::SecondGradientLaw{spec.modulus});
+  } catch (const InputError& e) {
+    throw InputError(spec.where + ": " + e.what());
+  }
 }
 
 // ---- building ----
@@ -373,6 +420,18 @@ Mesh build_mesh(const MeshSpec& ms, const std::string& case_path) {
       if (in(e[0]) && in(e[1]) && (e[2] < 0 || in(e[2]))) edges.push_back(e);
     m.node_sets[b.name] = nodes;
     m.edge_sets[b.name] = edges;
+    // And the elements whose corner centroid is inside (a material zone, e.g. a weak seed),
+    // unless the mesh has an element set of that name.
+    std::vector<int> elements;
+    for (int e = 0; e < m.n_elements(); ++e) {
+      const auto c = m.element(e);
+      const int nc = is_triangle(m.type(e)) ? 3 : 4;
+      Vec2 x = Vec2::Zero();
+      for (int a = 0; a < nc; ++a) x += m.nodes[c[a]] / nc;
+      if (x[0] >= b.box[0] && x[0] <= b.box[2] && x[1] >= b.box[1] && x[1] <= b.box[3])
+        elements.push_back(e);
+    }
+    if (!elements.empty() && !m.element_sets.count(b.name)) m.element_sets[b.name] = elements;
   }
   return m;
 }

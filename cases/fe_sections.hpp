@@ -16,6 +16,7 @@
 #include "fem/model.hpp"
 #include "fem/mohr_coulomb.hpp"
 #include "fem/newton_solver.hpp"
+#include "fem/second_gradient.hpp"
 #include "fem/time_function.hpp"
 
 namespace fdem::cases {
@@ -82,11 +83,24 @@ struct ControlSpec {
   std::string set, component = "y", where;
   double from = 0, increment = 0, min = 0, max = 0, end = 0;
 };
+// Second-gradient regularization of the static solver ("static.second_gradient",
+// docs/theory.md §3 "Second-gradient regularization").
+struct SecondGradientSpec {
+  bool enabled = false;
+  double modulus = 0;  // D of eq. 3.23
+  std::string where;   // file: path, for messages
+};
 // The "static" section (Newton-Raphson settings) with a case kind's own defaults;
-// `residual_help` is appended to the help of tol_residual.
+// `residual_help` is appended to the help of tol_residual. With second_gradient, the
+// section also has the second_gradient key (a case kind that offers it).
 fem::NewtonOptions read_static_section(core::Section& root, const fem::NewtonOptions& defaults,
                                        bool& log_iterations, ControlSpec& control,
-                                       const std::string& residual_help = "");
+                                       const std::string& residual_help = "",
+                                       SecondGradientSpec* second_gradient = nullptr);
+// The second-gradient model of a spec for the model (nullptr if not enabled); InputError
+// naming the key if the mesh is not all Q8.
+std::unique_ptr<fem::SecondGradient> make_second_gradient(const SecondGradientSpec& spec,
+                                                          const fem::FeModel& model);
 // Fills the control fields of `o` from `spec` for the mesh (weights 1/n per controlled dof).
 void apply_control(const ControlSpec& spec, const fem::Mesh& mesh, fem::NewtonOptions& o);
 

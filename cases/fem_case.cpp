@@ -48,7 +48,8 @@ struct CaseSpec {
   long long checkpoint_every = 0;  // explicit only
   std::vector<ProbeSpec> probes;
   bool log_iterations = false;
-  ControlSpec control;  // static.control
+  ControlSpec control;                 // static.control
+  SecondGradientSpec second_gradient;  // static.second_gradient
   StrengthReductionOptions srm;
 };
 
@@ -90,7 +91,12 @@ CaseSpec read_case(Section& root) {
     d.max_iterations = 25;
     d.tol_residual = 1e-8;
     d.tol_displacement = 1e-8;
-    c.newton = read_static_section(root, d, c.log_iterations, c.control);
+    c.newton = read_static_section(root, d, c.log_iterations, c.control, "", &c.second_gradient);
+    if (c.second_gradient.enabled && c.type != "static")
+      throw InputError(c.second_gradient.where +
+                       ": the second-gradient model is offered for static analyses only (this "
+                       "case is " +
+                       c.type + ")");
   }
   c.srm = read_strength_reduction_section(root);
   {
@@ -126,13 +132,17 @@ CaseSpec read_case(Section& root) {
   return c;
 }
 
-int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
-               const std::vector<Probe>& probes, FeOutput& out, const RunOptions& opts,
-               const std::string& label) {
+int run_static(const CaseSpec& c, const FeModel& model, const SecondGradient* sg,
+               const Loads& loads, const std::vector<Probe>& probes, FeOutput& out,
+               const RunOptions& opts, const std::string& label) {
   NewtonOptions o = c.newton;
   o.t_end = c.t_end;
   apply_control(c.control, model.mesh(), o);
-  NewtonSolver s(model, loads, o);
+  NewtonSolver s(model, loads, o, sg);
+  auto fields = [&] {
+    if (sg) out.write_second_gradient(*sg, s.unknowns());
+    out.write_fields(s.time(), s.displacement(), {}, s.states());
+  };
   if (c.log_iterations)
     s.log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   core::Progress progress(label, 0, opts.progress);
@@ -143,7 +153,7 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
     write_probes(out, probes, s.displacement(), s.internal_force());
   };
   record(NewtonStepReport{});
-  out.write_fields(0.0, s.displacement(), {}, s.states());
+  fields();
   try {
     while (!s.finished()) {
       const auto r = s.step();
@@ -153,10 +163,9 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
         std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s\n", label.c_str(),
                      step, r.t, r.dt, r.iterations,
                      r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "");
-      if (step % c.every == 0 || s.finished())
-        out.write_fields(s.time(), s.displacement(), {}, s.states());
+      if (step % c.every == 0 || s.finished()) fields();
       if (core::interrupted()) {
-        out.write_fields(s.time(), s.displacement(), {}, s.states());
+        fields();
         out.status("interrupted");
         out.close();
         std::fprintf(stderr, "[%s] interrupted at t=%g; output in %s is complete up to here\n",
@@ -165,7 +174,7 @@ int run_static(const CaseSpec& c, const FeModel& model, const Loads& loads,
       }
     }
   } catch (const RunError&) {
-    out.write_fields(s.time(), s.displacement(), {}, s.states());
+    fields();
     out.status("failed");
     out.close();
     throw;
@@ -259,6 +268,8 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
       throw InputError(b.where +
                        ": type absorbing (dashpots on the velocity) needs an explicit "
                        "analysis ($.analysis.type = \"explicit\")");
+  // Refuses a mesh other than Q8 before any output exists.
+  const auto second_gradient = make_second_gradient(c.second_gradient, *model);
   Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
   if (c.gravity_follows_load || c.type == "strength_reduction")
     loads.gravity_scale = TimeFunction::table({0.0, c.t_end}, {0.0, c.t_end});
@@ -306,8 +317,9 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
     o.t_end = c.t_end;
     rc = run_strength_reduction(c.mesh, c.materials, c.plane, loads, o, c.srm, out, opts, label);
   } else {
-    rc = c.type == "static" ? run_static(c, *model, loads, probes, out, opts, label)
-                            : run_explicit(c, *expl, probes, out, opts, label);
+    rc = c.type == "static"
+             ? run_static(c, *model, second_gradient.get(), loads, probes, out, opts, label)
+             : run_explicit(c, *expl, probes, out, opts, label);
   }
   if (rc == 0) {
     out.status("completed");

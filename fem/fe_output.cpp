@@ -158,10 +158,54 @@ void FeOutput::write_fields(double time, std::span<const double> u, std::span<co
     h5_.write(g + "/cell/" + names[c], cell[c], {ne});
     grid.attributes.push_back({names[c], "Cell", "Scalar", g + "/cell/" + names[c], {ne}});
   }
+  for (auto& a : pending_) grid.attributes.push_back(std::move(a));
+  pending_.clear();
   h5_.attribute(g, "time", time);
   steps_.push_back({time, {grid}});
   h5_.flush();
   core::write_xdmf(xmf_, "run.h5", steps_);
+}
+
+// Element averages of psi and of |Sigma| go to the cell data ParaView shows; the Gauss-point
+// arrays keep the full fields (docs/theory.md eq. 3.23).
+void FeOutput::write_second_gradient(const SecondGradient& sg, std::span<const double> x) {
+  const FeModel& m = *model_;
+  const std::string g = "/fields/" + std::to_string(steps_.size());
+  const auto ne = static_cast<std::uint64_t>(m.n_elements());
+  const auto np = static_cast<std::size_t>(m.n_points());
+  std::vector<double> psi(np * 4), sig(np * 8), lam(ne * 4);
+  std::vector<std::vector<double>> cell(5, std::vector<double>(ne, 0.0));
+  for (int e = 0; e < m.n_elements(); ++e) {
+    double w = 0;
+    for (int q = 0; q < m.ngp(e); ++q) {
+      const std::size_t k = static_cast<std::size_t>(m.first_point(e)) + q;
+      const Eigen::Vector4d p = sg.relaxed_gradient(x, e, q);
+      const auto s = double_stress(sg.law(), sg.relaxed_gradient_gradient(x, e, q));
+      const double wq = m.wdet(e, q);
+      double n2 = 0;
+      for (int c = 0; c < 8; ++c) {
+        sig[8 * k + c] = s[c];
+        n2 += s[c] * s[c];
+      }
+      for (int c = 0; c < 4; ++c) {
+        psi[4 * k + c] = p[c];
+        cell[c][e] += wq * p[c];
+      }
+      cell[4][e] += wq * std::sqrt(n2);
+      w += wq;
+    }
+    for (auto& c : cell) c[e] /= w;
+    const Eigen::Vector4d l = sg.multiplier(x, e);
+    for (int c = 0; c < 4; ++c) lam[4 * static_cast<std::size_t>(e) + c] = l[c];
+  }
+  h5_.write(g + "/relaxed_gradient", psi, point_dims(m, 4));
+  h5_.write(g + "/double_stress", sig, point_dims(m, 8));
+  h5_.write(g + "/multiplier", lam, {ne, 4});
+  const char* names[5] = {"psi_xx", "psi_xy", "psi_yx", "psi_yy", "double_stress_norm"};
+  for (int c = 0; c < 5; ++c) {
+    h5_.write(g + "/cell/" + names[c], cell[c], {ne});
+    pending_.push_back({names[c], "Cell", "Scalar", g + "/cell/" + names[c], {ne}});
+  }
 }
 
 }  // namespace fdem::fem

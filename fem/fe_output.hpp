@@ -15,6 +15,11 @@
 //   /fields/<k>/cell/<name> (e)   element averages indexed by run.xmf for ParaView:
 //        sxx syy sxy szz von_mises strain_invariant (sqrt of J2 of the strain deviator)
 //        plastic_strain
+//   Second-gradient model (write_second_gradient before write_fields):
+//   /fields/<k>/relaxed_gradient (e,gp,4)   psi_xx psi_xy psi_yx psi_yy  (psi_ij ~ du_i/dx_j)
+//   /fields/<k>/double_stress (e,gp,8)      Sigma_ijk, index 4i + 2j + k
+//   /fields/<k>/multiplier (e,4)            lambda_ij of each element
+//   /fields/<k>/cell/psi_xx .. psi_yy, double_stress_norm (sqrt(Sigma_ijk Sigma_ijk))
 // attribute time on /fields/<k>. The XDMF index is rewritten after every output.
 #include <memory>
 #include <span>
@@ -24,6 +29,7 @@
 #include "core/h5_file.hpp"
 #include "core/xdmf.hpp"
 #include "fem/model.hpp"
+#include "fem/second_gradient.hpp"
 
 namespace fdem::fem {
 
@@ -51,6 +57,9 @@ class FeOutput {
   core::H5File& file() { return h5_; }
   void write_fields(double time, std::span<const double> u, std::span<const double> v,
                     std::span<const MaterialState> states);
+  // The second-gradient fields of unknowns x (u, psi, lambda) into the next output step:
+  // call just before write_fields.
+  void write_second_gradient(const SecondGradient& sg, std::span<const double> x);
   void series(const std::string& name, double value) { h5_.append("/series/" + name, value); }
   void status(const std::string& s) { h5_.attribute("/meta", "status", s); }
   void flush() { h5_.flush(); }
@@ -63,6 +72,7 @@ class FeOutput {
   core::H5File h5_;
   std::string xmf_;
   std::vector<core::XdmfStep> steps_;
+  std::vector<core::XdmfAttribute> pending_;  // of write_second_gradient, for the next grid
 };
 
 // Von Mises stress of (xx, yy, xy, zz) and sqrt(J2) of a strain deviator (xx, yy, xy, zz).

@@ -114,6 +114,8 @@ void Fe2Output::write_internal(const std::string& g) {
 }
 
 void Fe2Output::snapshot(const fem::NewtonSolver& solver) {
+  if (solver.second_gradient())
+    fe_.write_second_gradient(*solver.second_gradient(), solver.unknowns());
   fe_.write_fields(solver.time(), solver.displacement(), {}, solver.states());
   const int k = outputs_++;
   const std::string g = "/internal/" + std::to_string(k);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -285,4 +286,77 @@ TEST(FeCaseErrors, GravityFollowingTheLoadNeedsAStaticAnalysis) {
   const auto e = error_of("fe_wave", [](Json& j) { j["analysis"]["gravity_follows_load"] = true; });
   EXPECT_HAS(e, "gravity_follows_load");
   EXPECT_HAS(e, "only a static analysis");
+}
+
+TEST(FeCases, SecondGradientLameRunWritesRelaxedGradientAndDoubleStress) {
+  // Lamé with a small internal length (l = sqrt(D/E) = 0.3 mm, r_int = 7 mm): close to the
+  // classical solution, plus the second-gradient fields in the output.
+  Json j = test::shipped_case("fe_lame");
+  j["static"]["second_gradient"] = {{"modulus", 1e8 * 0.3e-3 * 0.3e-3}};
+  const auto o = write_scratch_case(j, "fe_lame_sg");
+  ASSERT_EQ(cases::run_fem_case(j, o), 0);
+  core::H5File f(o.out_dir + "/run.h5", core::H5File::Mode::Read);
+  EXPECT_EQ(f.read_string_attribute("/meta", "status"), "completed");
+  const double a = 0.007, b = 0.043, p = 1e5, E = 1e8, nu = 0.3;
+  const double A = p * a * a / (b * b - a * a), B = p * a * a * b * b / (b * b - a * a);
+  const double ur = (1 + nu) / E * ((1 - 2 * nu) * A * a + B / a);
+  const auto u = f.read_doubles("/fields/1/displacement");
+  double worst = 0;
+  for (auto n : f.read_ints("/mesh/node_sets/inner"))
+    worst = std::max(worst, std::abs(std::hypot(u[2 * n], u[2 * n + 1]) / ur - 1));
+  std::printf("Lame with l = 0.3 mm: max | |u| / u_r(Lame) - 1 | at the bore = %.2e\n", worst);
+  EXPECT_LT(worst, 0.02);
+  const std::size_t ne = 16 * 8, ngp = 4;
+  EXPECT_EQ(f.read_doubles("/fields/1/relaxed_gradient").size(), ne * ngp * 4);
+  EXPECT_EQ(f.read_doubles("/fields/1/double_stress").size(), ne * ngp * 8);
+  EXPECT_EQ(f.read_doubles("/fields/1/multiplier").size(), ne * 4);
+  EXPECT_EQ(f.read_doubles("/fields/1/cell/double_stress_norm").size(), ne);
+  // psi = grad u, up to the interpolation: psi_xx, psi_yy and (psi_xy + psi_yx) / 2 against
+  // the strain of the Q8 displacements at the Gauss points.
+  const auto psi = f.read_doubles("/fields/1/relaxed_gradient");
+  const auto eps = f.read_doubles("/fields/1/strain");
+  double dmax = 0, emax = 0;
+  for (std::size_t k = 0; k < ne * ngp; ++k) {
+    const double d[3] = {psi[4 * k] - eps[4 * k], psi[4 * k + 3] - eps[4 * k + 1],
+                         0.5 * (psi[4 * k + 1] + psi[4 * k + 2]) - eps[4 * k + 2]};
+    for (int c = 0; c < 3; ++c) {
+      dmax = std::max(dmax, std::abs(d[c]));
+      emax = std::max(emax, std::abs(eps[4 * k + c]));
+    }
+  }
+  std::printf("max |psi - eps| = %.2e of max |eps| = %.2e\n", dmax, emax);
+  EXPECT_LT(dmax, 0.05 * emax);
+}
+
+TEST(FeCaseErrors, SecondGradientModulusMustBePositive) {
+  const auto m = error_of("fe_lame", [](Json& j) {
+    j["static"]["second_gradient"] = {{"modulus", 0}};
+  });
+  EXPECT_HAS(m, "$.static.second_gradient.modulus: value 0 is outside the allowed range (0, inf)");
+}
+
+TEST(FeCaseErrors, SecondGradientNeedsQ8) {
+  const auto m = error_of("fe_lame", [](Json& j) {
+    j["mesh"]["element"] = "Q4";
+    j["static"]["second_gradient"] = {{"modulus", 1.0}};
+  });
+  EXPECT_HAS(m, "$.static.second_gradient: ");
+  EXPECT_HAS(m, "needs Q8 elements");
+}
+
+TEST(FeCaseErrors, SecondGradientNeedsAStaticAnalysis) {
+  const auto m = error_of("fe_wave", [](Json& j) {
+    j["static"]["second_gradient"] = {{"modulus", 1.0}};
+  });
+  EXPECT_HAS(m, "offered for static analyses only");
+}
+
+TEST(FeCaseErrors, SofteningKeysAreChecked) {
+  auto m = error_of("fe_footing", [](Json& j) { j["materials"][0]["residual_cohesion"] = 2e4; });
+  EXPECT_HAS(m, "$.materials[0].residual_cohesion: must not exceed cohesion");
+  m = error_of("fe_footing", [](Json& j) { j["materials"][0]["softening_modulus"] = 1e5; });
+  EXPECT_HAS(m, "$.materials[0].softening_modulus: value 100000 is outside the allowed range");
+  m = error_of("fe_footing", [](Json& j) { j["materials"][0]["softening_modulus"] = -1e9; });
+  EXPECT_HAS(m, "$.materials[0].softening_modulus: mohr_coulomb: softening_modulus");
+  EXPECT_HAS(m, "too steep");
 }
