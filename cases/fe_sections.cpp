@@ -363,7 +363,8 @@ NewtonOptions read_static_section(Section& root, const NewtonOptions& d, bool& l
     g.modulus = k.real("modulus", required ? std::nullopt : std::optional<double>(0.0),
                        Range::positive(), "N",
                        "second-gradient modulus D (double stress D grad psi, eq. 3.23): internal "
-                       "length sqrt(D/E); a linear-softening band is 2 pi sqrt(D/|H|) wide");
+                       "length sqrt(D/E); a band in a material softening at H < 0 is about 2 pi "
+                       "sqrt(D/|H|) wide (eq. 3.29)");
     k.finish();
   }
   s.finish();

@@ -316,9 +316,9 @@ void NewtonSolver::load_direction(Attempt& a) {
 // c . u of the iterate plus c . (v on the free dofs).
 double NewtonSolver::control_of(const Eigen::VectorXd& v) const {
   const auto& fidx = fidx_;
-  const std::vector<double>& c = opt_.control_weights;
+  const std::vector<double>& c = opt_.control_weights;  // on the displacement dofs only
   double q = 0;
-  for (int d = 0; d < nd_; ++d)
+  for (int d = 0; d < static_cast<int>(c.size()); ++d)
     if (c[d] != 0) q += c[d] * (fidx[d] >= 0 ? v[fidx[d]] : 0.0);
   return q;
 }

@@ -51,3 +51,11 @@ add_test(NAME ColumnCollapse.SweepFollowsThePublishedRunoutLaws
           $<TARGET_FILE:fdem> ${PROJECT_BINARY_DIR}/test_out/column_collapse --check)
 set_tests_properties(ColumnCollapse.SweepFollowsThePublishedRunoutLaws PROPERTIES LABELS long
                      TIMEOUT 3600 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+# Mesh objectivity of the second-gradient model (cases/fe_biaxial_softening/README.md): a
+# softening Mohr-Coulomb biaxial test on three meshes with and without the regularization;
+# band width and orientation agree within 10 % across meshes with it. Several minutes.
+add_test(NAME FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/fe_biaxial_softening/biaxial.py run
+          $<TARGET_FILE:fdem> ${PROJECT_BINARY_DIR}/test_out/fe_biaxial_softening --check)
+set_tests_properties(FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes PROPERTIES
+                     LABELS long TIMEOUT 7200 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)

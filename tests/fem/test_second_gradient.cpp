@@ -318,3 +318,49 @@ TEST(SecondGradient, ShearBandWidthMatchesTheAnalyticalSolutionOnThreeMeshes) {
   EXPECT_NEAR(widths[1] / widths[0], 1, 0.10);
   EXPECT_NEAR(widths[2] / widths[1], 1, 0.04);
 }
+
+TEST(SecondGradient, DisplacementControlFollowsTheLinearResponse) {
+  // Indirect displacement control (weights on the displacement dofs only) of the tip of an
+  // elastic second-gradient cantilever: u(t) = t u(1) of the load-controlled run.
+  RectangleSpec rs;
+  rs.type = ElementType::Q8;
+  rs.lx = 4;
+  rs.ly = 1;
+  rs.nx = 8;
+  rs.ny = 2;
+  auto mat = std::make_shared<LinearElastic>(1e3, 0.3, 1.0);
+  FeModel model(rectangle_mesh(rs), Integration::Default, {mat});
+  Loads loads;
+  for (int k = 0; k < 2; ++k)
+    loads.dirichlet.push_back(
+        {model.mesh().node_sets.at("left"), k, false, TimeFunction::constant(0)});
+  EdgeLoad tip;
+  tip.kind = EdgeLoad::Kind::Traction;
+  tip.edges = model.mesh().edge_sets.at("right");
+  tip.traction = Vec2(0, -1);
+  tip.scale = TimeFunction::ramp(1, 1);
+  loads.edge_loads.push_back(tip);
+  const SecondGradient sg(model, {1e3 * 0.2 * 0.2});
+  NewtonSolver ref(model, loads, tight(), &sg);
+  ref.run();
+  NewtonOptions o = tight(0.1);
+  o.t_end = 10;
+  const auto& right = model.mesh().node_sets.at("right");
+  o.control_weights.assign(model.n_dofs(), 0.0);
+  for (int n : right) o.control_weights[2 * n + 1] = 1.0 / right.size();
+  double q1 = 0;
+  for (int n : right) q1 += ref.displacement()[2 * n + 1] / right.size();
+  o.control_increment = 0.2 * q1;
+  o.control_end = 0.5 * q1;
+  NewtonSolver s(model, loads, o, &sg);
+  s.run();
+  double err = 0, un = 0;
+  for (int d = 0; d < model.n_dofs(); ++d) {
+    err = std::max(err, std::abs(s.displacement()[d] - s.time() * ref.displacement()[d]));
+    un = std::max(un, std::abs(ref.displacement()[d]));
+  }
+  std::printf("controlled to q = %.4g (t = %.6f): max |u - t u(1)| / max |u(1)| = %.2e\n",
+              s.control_value(), s.time(), err / un);
+  EXPECT_GT(s.time(), 0.49);  // the run ends once q passes control_end
+  EXPECT_LT(err / un, 1e-8);
+}
