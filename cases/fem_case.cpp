@@ -49,7 +49,8 @@ struct CaseSpec {
   long long checkpoint_every = 0;  // explicit: time steps; static: load steps
   std::vector<ProbeSpec> probes;
   bool log_iterations = false;
-  ControlSpec control;  // static.control
+  ControlSpec control;                 // static.control
+  SecondGradientSpec second_gradient;  // static.second_gradient
   StrengthReductionOptions srm;
 };
 
@@ -91,7 +92,12 @@ CaseSpec read_case(Section& root) {
     d.max_iterations = 25;
     d.tol_residual = 1e-8;
     d.tol_displacement = 1e-8;
-    c.newton = read_static_section(root, d, c.log_iterations, c.control);
+    c.newton = read_static_section(root, d, c.log_iterations, c.control, "", &c.second_gradient);
+    if (c.second_gradient.enabled && c.type != "static")
+      throw InputError(c.second_gradient.where +
+                       ": the second-gradient model is offered for static analyses only (this "
+                       "case is " +
+                       c.type + ")");
   }
   c.srm = read_strength_reduction_section(root);
   {
@@ -122,6 +128,10 @@ CaseSpec read_case(Section& root) {
     if (c.checkpoint_every > 0 && c.type == "strength_reduction")
       s.fail("checkpoint_every",
              "strength_reduction runs write no checkpoints (explicit and static analyses do)");
+    if (c.checkpoint_every > 0 && c.second_gradient.enabled)
+      s.fail("checkpoint_every",
+             "runs with static.second_gradient write no checkpoints yet (the relaxed gradient "
+             "and its multipliers are not saved); 0 is allowed");
     c.probes = read_probes(s);
     s.finish();
   }
@@ -137,11 +147,11 @@ std::string restart_hint(const RunOptions& opts, bool checkpoint_written) {
 }
 
 std::unique_ptr<NewtonSolver> make_newton(const CaseSpec& c, const FeModel& model,
-                                          const Loads& loads) {
+                                          const Loads& loads, const SecondGradient* sg) {
   NewtonOptions o = c.newton;
   o.t_end = c.t_end;
   apply_control(c.control, model.mesh(), o);
-  auto s = std::make_unique<NewtonSolver>(model, loads, o);
+  auto s = std::make_unique<NewtonSolver>(model, loads, o, sg);
   if (c.log_iterations)
     s->log = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
   return s;
@@ -154,10 +164,16 @@ void write_static_checkpoint(const RunOptions& opts, FeOutput& out, const Newton
       [&](core::H5File& f) { write_newton_state(f, "/checkpoint/newton", s, step); });
 }
 
-// `step`: the load steps accepted before (a restart: those of the checkpoint).
-int run_static(const CaseSpec& c, NewtonSolver& s, long long step, const std::vector<Probe>& probes,
-               FeOutput& out, const RunOptions& opts, const std::string& label) {
+// `step`: the load steps accepted before (a restart: those of the checkpoint). `sg`: the
+// second-gradient model, whose fields are written too (no checkpoints: read_case refuses them).
+int run_static(const CaseSpec& c, NewtonSolver& s, const SecondGradient* sg, long long step,
+               const std::vector<Probe>& probes, FeOutput& out, const RunOptions& opts,
+               const std::string& label) {
   core::Progress progress(label, 0, opts.progress);
+  auto fields = [&] {
+    if (sg) out.write_second_gradient(*sg, s.unknowns());
+    out.write_fields(s.time(), s.displacement(), {}, s.states());
+  };
   auto record = [&](const NewtonStepReport& r) {
     out.series("time", s.time());
     write_step_report(out, r);
@@ -165,7 +181,7 @@ int run_static(const CaseSpec& c, NewtonSolver& s, long long step, const std::ve
   };
   if (opts.restart.empty()) {
     record(NewtonStepReport{});
-    out.write_fields(0.0, s.displacement(), {}, s.states());
+    fields();
   }
   try {
     while (!s.finished()) {
@@ -176,24 +192,24 @@ int run_static(const CaseSpec& c, NewtonSolver& s, long long step, const std::ve
         std::fprintf(stderr, "[%s] step %lld t=%.6g dt=%.3g: %d iterations%s\n", label.c_str(),
                      step, r.t, r.dt, r.iterations,
                      r.cuts ? (", " + std::to_string(r.cuts) + " cuts").c_str() : "");
-      if (step % c.every == 0 || s.finished())
-        out.write_fields(s.time(), s.displacement(), {}, s.states());
+      if (step % c.every == 0 || s.finished()) fields();
       if (c.checkpoint_every > 0 && step % c.checkpoint_every == 0 && !s.finished())
         write_static_checkpoint(opts, out, s, step);
       if (core::interrupted()) {
         // The checkpoint first: the outputs of the stop are not the uninterrupted run's.
-        if (!s.finished()) write_static_checkpoint(opts, out, s, step);
-        out.write_fields(s.time(), s.displacement(), {}, s.states());
+        const bool checkpoint = !s.finished() && !sg;
+        if (checkpoint) write_static_checkpoint(opts, out, s, step);
+        fields();
         out.status("interrupted");
         out.close();
         std::fprintf(stderr, "[%s] interrupted at t=%g; output in %s is complete up to here%s\n",
                      label.c_str(), s.time(), opts.out_dir.c_str(),
-                     restart_hint(opts, !s.finished()).c_str());
+                     restart_hint(opts, checkpoint).c_str());
         return 130;
       }
     }
   } catch (const RunError&) {
-    out.write_fields(s.time(), s.displacement(), {}, s.states());
+    fields();
     out.status("failed");
     out.close();
     throw;
@@ -320,6 +336,12 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
       throw InputError(b.where +
                        ": type absorbing (dashpots on the velocity) needs an explicit "
                        "analysis ($.analysis.type = \"explicit\")");
+  // Refuses a mesh other than Q8 before any output exists.
+  const auto second_gradient = make_second_gradient(c.second_gradient, *model);
+  if (checkpoint && second_gradient)
+    throw InputError(c.second_gradient.where +
+                     ": a run with the second-gradient model cannot restart from a checkpoint "
+                     "(none is written for it)");
   Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
   if (c.gravity_follows_load || c.type == "strength_reduction")
     loads.gravity_scale = TimeFunction::table({0.0, c.t_end}, {0.0, c.t_end});
@@ -329,7 +351,7 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
   std::unique_ptr<ExplicitSolver> expl;
   std::unique_ptr<NewtonSolver> newton;
   if (c.type == "explicit") expl = std::make_unique<ExplicitSolver>(*model, loads, c.expl);
-  if (c.type == "static") newton = make_newton(c, *model, loads);
+  if (c.type == "static") newton = make_newton(c, *model, loads, second_gradient.get());
   long long steps_done = 0;  // static: load steps accepted before a restart
   if (checkpoint) steps_done = restore_fem(*checkpoint, *model, opts, expl.get(), newton.get());
   std::fprintf(
@@ -354,8 +376,9 @@ int run_fem_case(const core::Json& root, const RunOptions& opts) {
     o.t_end = c.t_end;
     rc = run_strength_reduction(c.mesh, c.materials, c.plane, loads, o, c.srm, out, opts, label);
   } else {
-    rc = c.type == "static" ? run_static(c, *newton, steps_done, probes, out, opts, label)
-                            : run_explicit(c, *expl, probes, out, opts, label);
+    rc = c.type == "static"
+             ? run_static(c, *newton, second_gradient.get(), steps_done, probes, out, opts, label)
+             : run_explicit(c, *expl, probes, out, opts, label);
   }
   if (rc == 0) {
     out.status("completed");

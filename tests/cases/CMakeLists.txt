@@ -79,3 +79,11 @@ foreach(mode bits restart failure refuse)
   set_tests_properties(FdemMpi.${mode} PROPERTIES LABELS mpi TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "${FDEM_TEST_ENVIRONMENT};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,tcp;OMPI_MCA_btl_tcp_if_include=lo;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1;ASAN_OPTIONS=detect_leaks=0")
 endforeach()
+# Mesh objectivity of the second-gradient model (cases/fe_biaxial_softening/README.md): a
+# softening Mohr-Coulomb biaxial test on three meshes with and without the regularization;
+# band width and orientation agree within 10 % across meshes with it. Several minutes.
+add_test(NAME FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/fe_biaxial_softening/biaxial.py run
+          $<TARGET_FILE:fdem> ${PROJECT_BINARY_DIR}/test_out/fe_biaxial_softening --check)
+set_tests_properties(FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes PROPERTIES
+                     LABELS long TIMEOUT 7200 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
