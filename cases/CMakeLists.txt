@@ -16,7 +16,8 @@ fdem_library(cases
   bench_surface.cpp
   bridging_case.cpp
   fe2_case.cpp
-  bench_fe2.cpp)
+  bench_fe2.cpp
+  bench_capacity.cpp)
 target_link_libraries(fdem_cases PUBLIC fdem_dem fdem_fem fdem_coupling fdem_bridging fdem_fe2)
 target_compile_definitions(fdem_cases PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

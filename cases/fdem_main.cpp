@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cases/bench_capacity.hpp"
 #include "cases/describe.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
@@ -30,6 +31,9 @@ const char* kHelp =
     "  fdem bench fem [--threads N]                             FE benchmark\n"
     "  fdem bench surface [--threads N]                         FE-DEM surface coupling\n"
     "  fdem bench fe2 [--threads N]                             FE2 RVE solves\n"
+    "  fdem bench dem|fem|surface|fe2 --capacity [--threads N] [options]\n"
+    "      N (default 2) 1-thread copies at once against one N-thread run: prints the\n"
+    "      copies' throughputs, their sum (the capacity) and efficiency_* = N-thread / sum\n"
     "  fdem describe [dem|fem|surface|bridging|fe2|all]   Prints every case-file parameter "
     "(markdown)\n"
     "  fdem --help | fdem run --help | fdem bench --help\n";
@@ -137,11 +141,17 @@ int main(int argc, char** argv) {
     if (cmd == "describe") return describe(argc - 2, argv + 2);
     if (cmd == "bench") {
       const std::string what = argc > 2 ? argv[2] : "--help";
+      const bool known = what == "dem" || what == "fem" || what == "surface" || what == "fe2";
+      if (known && fdem::cases::wants_capacity(argc - 3, argv + 3))
+        return fdem::cases::bench_capacity(what, argc - 3, argv + 3);
       if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
       if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
       if (what == "surface") return fdem::cases::bench_surface(argc - 3, argv + 3);
       if (what == "fe2") return fdem::cases::bench_fe2(argc - 3, argv + 3);
-      std::fputs("usage: fdem bench dem|fem [options]   (fdem bench dem --help)\n", stdout);
+      std::fputs(
+          "usage: fdem bench dem|fem|surface|fe2 [options] [--capacity]   (fdem bench dem "
+          "--help)\n",
+          stdout);
       return what == "--help" ? 0 : 1;
     }
     std::fprintf(stderr, "fdem: unknown command '%s'\n%s", cmd.c_str(), kHelp);

@@ -93,12 +93,14 @@ struct ContactLaw {
   explicit ContactLaw(const ContactParams& params = {})
       : p(params), zeta2(2 * params.damping_ratio()) {}
 
-  template <bool Energy>
+  // Cohesion = false / Rolling = false: the caller knows p.contact_cohesion = 0 / p.kr = 0,
+  // so those branches are left out of the code (the same operations, the same bits).
+  template <bool Energy, bool Cohesion = true, bool Rolling = true>
   inline ContactForce force(const ContactKinematics& k, ContactState& s, double dt) const {
     ContactForce out;
     // Open contact (beyond the attraction's range): history (and a cohesion that does not
     // re-form) is forgotten.
-    const double fc_open = cohesion_of(s);
+    const double fc_open = Cohesion ? cohesion_of(s) : 0.0;
     if (!s.bonded && (fc_open > 0.0 ? p.kn * k.delta < -fc_open : k.delta <= 0.0)) {
       if constexpr (Energy) forget_energy(s, out);
       s.ut = 0.0;
@@ -160,7 +162,7 @@ struct ContactLaw {
       out.d_viscous = -(fn - fn_el) * k.vn_full * dt;
       if (!slipped) out.d_viscous += ct * k.vt * k.vt_full * dt;  // (slip counts it already)
     }
-    if (p.kr > 0.0) {
+    if (Rolling && p.kr > 0.0) {
       const double th_trial = s.theta_r + k.wrel * dt;
       double mr = -p.kr * th_trial;
       const double limit = p.mu_r * k.r_eff * std::fabs(fn);

@@ -337,7 +337,7 @@ Vec2 DemSystem::branch(std::size_t q, std::int32_t i) const {
   return d;
 }
 
-template <Boundary B, bool Energy, bool Stress, bool Scaled>
+template <Boundary B, bool Energy, bool Stress, bool Scaled, bool Plain>
 void DemSystem::pair_forces() {
   const Particles& p = particles;
   const std::size_t n = p.size();
@@ -371,10 +371,11 @@ void DemSystem::pair_forces() {
   const double step = force_dt_;
   const ContactLaw& lw = law;
   // Contact cohesion attracts pairs up to this gap (0 without it).
-  const double cohesion_gap = lw.p.contact_cohesion > 0.0 ? lw.p.contact_cohesion / lw.p.kn : 0.0;
+  const double cohesion_gap =
+      !Plain && lw.p.contact_cohesion > 0.0 ? lw.p.contact_cohesion / lw.p.kn : 0.0;
   // Pairs marked cohesive lose the mark when they open (only a cohesion that does not re-form).
-  const bool marks = lw.p.contact_cohesion > 0.0 && !lw.p.cohesion_reforms;
-  const bool has_rolling = law.p.kr > 0;
+  const bool marks = !Plain && lw.p.contact_cohesion > 0.0 && !lw.p.cohesion_reforms;
+  const bool has_rolling = !Plain && law.p.kr > 0;
   double* part = partial_.data();
   const double* __restrict scale = Scaled ? pair_scale.data() : nullptr;
 
@@ -444,7 +445,7 @@ void DemSystem::pair_forces() {
           k.vt_full = -ux * ny + uy * nx - (pwi * ri + pwj * rj);
           k.wrel_full = pwj - pwi;
         }
-        ContactForce f = lw.force<Energy>(k, s, step);
+        ContactForce f = lw.force<Energy, !Plain, !Plain>(k, s, step);
         if constexpr (Scaled) {
           const double w = scale[q];
           f.fn *= w;
@@ -651,10 +652,17 @@ template <Boundary B>
 void DemSystem::pair_forces_of() {
   constexpr bool S = B == Boundary::Periodic;  // the cell stress is needed by the servo
   const bool e = track_energy;
-  if (pair_scale.empty())
-    e ? pair_forces<B, true, S, false>() : pair_forces<B, false, S, false>();
-  else
-    e ? pair_forces<B, true, S, true>() : pair_forces<B, false, S, true>();
+  // Plain: neither contact cohesion nor rolling resistance, whose branches are then left out.
+  if (law.p.contact_cohesion == 0.0 && !(law.p.kr > 0)) {
+    if (pair_scale.empty())
+      e ? pair_forces<B, true, S, false, true>() : pair_forces<B, false, S, false, true>();
+    else
+      e ? pair_forces<B, true, S, true, true>() : pair_forces<B, false, S, true, true>();
+  } else if (pair_scale.empty()) {
+    e ? pair_forces<B, true, S, false, false>() : pair_forces<B, false, S, false, false>();
+  } else {
+    e ? pair_forces<B, true, S, true, false>() : pair_forces<B, false, S, true, false>();
+  }
 }
 
 void DemSystem::compute_forces(bool kick) {

@@ -147,7 +147,7 @@ class DemSystem {
   void advance(std::int64_t n);
   void rebuild();
   void compute_forces(bool kick);
-  template <Boundary B, bool Energy, bool Stress, bool Scaled>
+  template <Boundary B, bool Energy, bool Stress, bool Scaled, bool Plain>
   void pair_forces();
   template <Boundary B>
   void pair_forces_of();

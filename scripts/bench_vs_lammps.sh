@@ -74,8 +74,10 @@ median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (
 lammps_version=$(lmp -h | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -1)
 echo "fdem $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?') against LAMMPS $lammps_version, $(nproc) vCPUs, $(date -u +%Y-%m-%d), medians of $repeats runs, particle-steps/s"
 echo
-echo "| disks | cores | LAMMPS | fdem | fdem / LAMMPS | fdem capacity (2 x 1 thread) |"
-echo "|---|---|---|---|---|---|"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo
+echo "| disks | cores | LAMMPS | fdem | fdem / LAMMPS | fdem capacity (2 x 1 thread) | fdem / capacity |"
+echo "|---|---|---|---|---|---|---|"
 for row in $rows; do
   disks=${row%%:*}; cores=${row##*:}
   : >"$work/l"; : >"$work/f"; : >"$work/c"
@@ -85,8 +87,13 @@ for row in $rows; do
     [[ $cores -eq 2 ]] && fdem_capacity "$disks" >>"$work/c"
   done
   l=$(median <"$work/l"); f=$(median <"$work/f")
-  c="-"; [[ -s "$work/c" ]] && c=$(median <"$work/c")
-  printf "| %s | %s | %.3g | %.3g | %.2fx | %s |\n" "$disks" "$cores" "$l" "$f" \
-    "$(awk -v a="$f" -v b="$l" 'BEGIN {print a / b}')" "$c"
-  echo "  runs: LAMMPS $(tr '\n' ' ' <"$work/l")/ fdem $(tr '\n' ' ' <"$work/f")" >&2
+  c="-"; e="-"
+  if [[ -s "$work/c" ]]; then
+    c=$(median <"$work/c"); e=$(awk -v a="$f" -v b="$c" 'BEGIN {printf "%.3f", a / b}')
+  fi
+  printf "| %s | %s | %.3g | %.3g | %.3fx | %s | %s |\n" "$disks" "$cores" "$l" "$f" \
+    "$(awk -v a="$f" -v b="$l" 'BEGIN {print a / b}')" "$c" "$e"
+  echo "  runs: LAMMPS $(tr '\n' ' ' <"$work/l")/ fdem $(tr '\n' ' ' <"$work/f")/ capacity $(tr '\n' ' ' <"$work/c")" >&2
 done
+echo
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

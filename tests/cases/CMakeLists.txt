@@ -51,3 +51,9 @@ add_test(NAME ColumnCollapse.SweepFollowsThePublishedRunoutLaws
           $<TARGET_FILE:fdem> ${PROJECT_BINARY_DIR}/test_out/column_collapse --check)
 set_tests_properties(ColumnCollapse.SweepFollowsThePublishedRunoutLaws PROPERTIES LABELS long
                      TIMEOUT 3600 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+
+# `fdem bench dem --capacity`: the copies, their sum and the efficiency are printed (no timing
+# is checked); a bad --threads exits with 1.
+add_test(NAME FdemBenchCapacityPrintsEfficiency
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_capacity_test.sh $<TARGET_FILE:fdem>)
+set_tests_properties(FdemBenchCapacityPrintsEfficiency PROPERTIES LABELS unit TIMEOUT 120)
