@@ -121,6 +121,15 @@ int bench_capacity(const std::string& bench, int argc, char** argv) {
   std::vector<std::string> options;
   for (int k = 0; k < argc; ++k) {
     const std::string o = argv[k];
+    if (o == "--help" || o == "-h") {
+      std::printf(
+          "usage: fdem bench %s --capacity [--threads N] [options of fdem bench %s]\n"
+          "Runs the benchmark with N threads (default 2), then N 1-thread copies at once, and\n"
+          "prints copyK_<figure>, capacity_<figure> (the copies' throughputs added),\n"
+          "threads_N_<figure> and efficiency_<figure> = N-thread throughput / capacity.\n",
+          bench.c_str(), bench.c_str());
+      return 0;
+    }
     if (o == "--capacity") continue;
     if (o == "--threads") {
       const std::string v = k + 1 < argc ? argv[++k] : "";
