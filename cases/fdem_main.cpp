@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cases/bench_capacity.hpp"
 #include "cases/describe.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
@@ -32,6 +33,9 @@ const char* kHelp =
     "  fdem bench surface [--threads N]                         FE-DEM surface coupling\n"
     "  fdem bench bridging [--threads N]                        FE-DEM bridging zone\n"
     "  fdem bench fe2 [--threads N]                             FE2 RVE solves\n"
+    "  fdem bench dem|fem|surface|bridging|fe2 --capacity [--threads N] [options]\n"
+    "      N (default 2) 1-thread copies at once against one N-thread run: prints the\n"
+    "      copies' throughputs, their sum (the capacity) and efficiency_* = N-thread / sum\n"
     "  fdem describe [dem|fem|surface|bridging|fe2|all]   Prints every case-file parameter "
     "(markdown)\n"
     "  fdem --help | fdem run --help | fdem bench --help\n"
@@ -156,13 +160,18 @@ int run_main(int argc, char** argv) {
         throw fdem::InputError("fdem bench " + what + " runs on one MPI rank (got " +
                                std::to_string(fdem::core::mpi::size()) +
                                "); only `fdem bench fe2` is distributed over ranks");
+      const bool known = what == "dem" || what == "fem" || what == "surface" ||
+                         what == "bridging" || what == "fe2";
+      if (known && fdem::cases::wants_capacity(argc - 3, argv + 3))
+        return fdem::cases::bench_capacity(what, argc - 3, argv + 3);
       if (what == "dem") return fdem::cases::bench_dem(argc - 3, argv + 3);
       if (what == "fem") return fdem::cases::bench_fem(argc - 3, argv + 3);
       if (what == "surface") return fdem::cases::bench_surface(argc - 3, argv + 3);
       if (what == "bridging") return fdem::cases::bench_bridging(argc - 3, argv + 3);
       if (what == "fe2") return fdem::cases::bench_fe2(argc - 3, argv + 3);
       std::fputs(
-          "usage: fdem bench dem|fem|surface|bridging|fe2 [options]   (fdem bench dem --help)\n",
+          "usage: fdem bench dem|fem|surface|bridging|fe2 [options] [--capacity]   (fdem bench "
+          "dem --help)\n",
           stdout);
       return what == "--help" ? 0 : 1;
     }

@@ -87,3 +87,10 @@ add_test(NAME FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes
           $<TARGET_FILE:fdem> ${PROJECT_BINARY_DIR}/test_out/fe_biaxial_softening --check)
 set_tests_properties(FeBiaxialSoftening.SecondGradientBandsAgreeAcrossThreeMeshes PROPERTIES
                      LABELS long TIMEOUT 7200 ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
+
+# `fdem bench dem --capacity`: the copies, their sum and the efficiency are printed (no timing
+# is checked); a bad --threads exits with 1.
+add_test(NAME FdemBenchCapacityPrintsEfficiency
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_capacity_test.sh $<TARGET_FILE:fdem>)
+set_tests_properties(FdemBenchCapacityPrintsEfficiency PROPERTIES LABELS unit TIMEOUT 120
+                     ENVIRONMENT "${FDEM_TEST_ENVIRONMENT}")
