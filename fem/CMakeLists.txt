@@ -18,6 +18,7 @@ fdem_library(fem
   lumped_mass.cpp
   absorbing_boundary.cpp
   explicit_solver.cpp
+  geostatic.cpp
   strength_reduction.cpp
   explicit_checkpoint.cpp
   fe_output.cpp

@@ -111,6 +111,18 @@ void ExplicitSolver::set_displacement(std::span<const double> u) {
   std::copy(u.begin(), u.end(), u_.begin());
 }
 
+void ExplicitSolver::set_initial_state(std::span<const double> u,
+                                       std::span<const MaterialState> states) {
+  if (started_) throw InputError("the initial state can only be set before the first step");
+  if (states.size() != conv_.size())
+    throw InputError("initial state: " + std::to_string(states.size()) +
+                     " material states for a model of " + std::to_string(conv_.size()) +
+                     " Gauss points");
+  std::copy(u.begin(), u.end(), u_.begin());
+  std::copy(states.begin(), states.end(), conv_.begin());
+  trial_ = conv_;
+}
+
 void ExplicitSolver::correct_velocity(std::span<const double> dv) {
   for (std::size_t d = 0; d < dv.size(); ++d) {
     if (dv[d] == 0) continue;

@@ -71,6 +71,10 @@ class ExplicitSolver {
   // Initial velocity and displacement (before the first step).
   void set_velocity(std::span<const double> v);
   void set_displacement(std::span<const double> u);
+  // Initial displacement and material states of any material (geostatic start): the
+  // internal force comes from the states' stresses, not from K u (no fast kernel).
+  void set_initial_state(std::span<const double> u, std::span<const MaterialState> states);
+  const ExplicitOptions& options() const { return opt_; }
   // Adds dv to v_{n+1/2} and dt dv to u_{n+1}, between advance() and accelerate(): the
   // velocity correction of a constraint (docs/theory.md §5). dv must be 0 on prescribed dofs.
   void correct_velocity(std::span<const double> dv);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "fem/absorbing_boundary.hpp"
 #include "fem/quadrature.hpp"
 #include "fem/reference_element.hpp"
 
@@ -44,6 +45,11 @@ void add_edge_load(const Mesh& mesh, const EdgeLoad& load, double scale, std::ve
   }
 }
 
+void add_ground_motion(Loads& loads, std::vector<Edge> edges, TimeFunction vx, TimeFunction vy) {
+  loads.absorbing.push_back(edges);
+  loads.ground.push_back({std::move(edges), std::move(vx), std::move(vy)});
+}
+
 AssembledLoads::AssembledLoads(const FeModel& model, const Loads& loads) {
   n_dofs_ = model.n_dofs();
   const Mesh& mesh = model.mesh();
@@ -76,6 +82,21 @@ AssembledLoads::AssembledLoads(const FeModel& model, const Loads& loads) {
       }
     }
     sparse(f, loads.gravity_scale);
+  }
+  for (const auto& nf : loads.nodal_forces) parts_.push_back({nf.scale, nf.dofs, nf.values});
+  for (const auto& g : loads.ground) {
+    // Input force C_a v_g (eq. 3.21): one part per component of v_g, column k of each C_a.
+    const NodalDashpots d = lumped_dashpots(model, {g.edges});
+    for (int k = 0; k < 2; ++k) {
+      Part p;
+      p.scale = k == 0 ? g.vx : g.vy;
+      for (std::size_t i = 0; i < d.nodes.size(); ++i)
+        for (int j = 0; j < 2; ++j) {
+          p.dofs.push_back(2 * d.nodes[i] + j);
+          p.values.push_back(d.c[i](j, k));
+        }
+      parts_.push_back(std::move(p));
+    }
   }
   conds_ = loads.dirichlet;
   std::map<int, int> which;

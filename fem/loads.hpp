@@ -30,6 +30,23 @@ struct EdgeLoad {
   std::function<Vec2(const Vec2& x, const Vec2& n)> field;
 };
 
+// Constant or timed forces on single dofs, e.g. the reactions of supports that held the
+// geostatic state and are released for the run (fem/geostatic.hpp).
+struct NodalForce {
+  std::vector<int> dofs;
+  std::vector<double> values;  // N per unit thickness, times scale(t)
+  TimeFunction scale = TimeFunction::constant(1.0);
+};
+
+// A moving ground behind absorbing edges (docs/theory.md eq. 3.21): the dashpots of the
+// edges pull towards the ground velocity v_g(t), F_a = -C_a (v_a - v_g), so the edges also
+// carry the input force C_a v_g(t). v_g is the outcrop velocity (twice the incident wave);
+// the edges must also be in Loads::absorbing (add_ground_motion does both).
+struct GroundMotion {
+  std::vector<Edge> edges;
+  TimeFunction vx = TimeFunction::constant(0.0), vy = TimeFunction::constant(0.0);
+};
+
 struct Loads {
   std::vector<DirichletBC> dirichlet;
   std::vector<EdgeLoad> edge_loads;
@@ -37,7 +54,12 @@ struct Loads {
   TimeFunction gravity_scale = TimeFunction::constant(1.0);
   // Edge sets with viscous absorbing dashpots (explicit solver only; absorbing_boundary.hpp).
   std::vector<std::vector<Edge>> absorbing;
+  std::vector<NodalForce> nodal_forces;
+  std::vector<GroundMotion> ground;
 };
+
+// Adds edges that absorb and carry a ground motion (to Loads::absorbing and Loads::ground).
+void add_ground_motion(Loads& loads, std::vector<Edge> edges, TimeFunction vx, TimeFunction vy);
 
 // Consistent nodal forces of a traction on edges: F_a = int N_a t ds (3-point Gauss on the
 // isoparametric edge, so curved Q8 edges are exact for the geometry). Adds into f.
