@@ -195,6 +195,12 @@ std::vector<BoundarySpec> read_boundary_section(Section& root) {
     if (s.describing() || dof)
       b.component =
           s.choice("component", {"x", "y"}, std::nullopt, "displacement/velocity: component");
+    if (s.describing() || dof)
+      b.geostatic_only = s.boolean(
+          "geostatic_only", false,
+          "displacement: holds the set only in the geostatic solve of a surface-coupled run "
+          "(explicit.start = geostatic); in the run the set is free and carries its geostatic "
+          "reaction as a constant force (a far-field edge that is absorbing in the run)");
     if (s.describing() || b.type == "traction")
       b.traction = s.vec2("traction", std::nullopt, Range::any(), "Pa",
                           "traction: vector, times the function value");
@@ -428,11 +434,18 @@ std::unique_ptr<FeModel> build_fe_model(const MeshSpec& ms,
   }
 }
 
-Loads build_loads(const std::vector<BoundarySpec>& boundary, Vec2 gravity, const Mesh& mesh) {
+Loads build_loads(const std::vector<BoundarySpec>& boundary, Vec2 gravity, const Mesh& mesh,
+                  GeostaticUse use) {
   Loads l;
   l.gravity = gravity;
   for (const auto& b : boundary) {
+    if (b.geostatic_only && use == GeostaticUse::Refuse)
+      throw InputError(b.where +
+                       ": geostatic_only: only surface-coupled runs with "
+                       "explicit.start = \"geostatic\" release a set after a geostatic solve");
+    if (b.geostatic_only && use == GeostaticUse::Run) continue;
     if (b.type == "absorbing") {
+      if (use == GeostaticUse::Static) continue;  // dashpots: explicit only
       l.absorbing.push_back(edge_set(mesh, b.set, b.where));
     } else if (b.type == "displacement" || b.type == "velocity") {
       l.dirichlet.push_back({node_set(mesh, b.set, b.where), b.component == "x" ? 0 : 1,

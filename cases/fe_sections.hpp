@@ -56,6 +56,7 @@ struct BoundarySpec {
   std::string type, set, component, where;
   Vec2 traction{0, 0};
   FunctionSpec f;
+  bool geostatic_only = false;  // held in the geostatic solve only, released for the run
 };
 
 // Node sets whose mean displacement and summed internal force (reaction) go to /series.
@@ -135,7 +136,10 @@ void write_probes(Output& out, const std::vector<Probe>& probes, std::span<const
   }
 }
 
+// Which conditions with geostatic_only a load set takes: Refuse (a run without a geostatic
+// start: InputError naming the field), Run (left out: released), Static (held).
+enum class GeostaticUse { Refuse, Run, Static };
 fem::Loads build_loads(const std::vector<BoundarySpec>& boundary, Vec2 gravity,
-                       const fem::Mesh& mesh);
+                       const fem::Mesh& mesh, GeostaticUse use = GeostaticUse::Refuse);
 
 }  // namespace fdem::cases

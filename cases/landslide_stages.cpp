@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -14,6 +16,101 @@ namespace fdem::cases {
 namespace fs = std::filesystem;
 using core::Range;
 using core::Section;
+
+namespace {
+// An acceleration record file: t a_x [a_y] per line.
+void read_record(Section& s, const std::string& name, LandslideSpec& c) {
+  const fs::path path = fs::path(s.file()).parent_path() / name;
+  std::ifstream in(path);
+  if (!in) s.fail("acceleration_file", "cannot open " + path.string());
+  std::string line;
+  int row = 0, cols = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    line = line.substr(0, line.find('#'));
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ls(line);
+    std::vector<double> v;
+    double x = 0;
+    while (ls >> x) v.push_back(x);
+    if (!ls.eof() || (v.empty() && line.find_first_not_of(" \t\r") != std::string::npos))
+      s.fail("acceleration_file",
+             path.string() + " line " + std::to_string(row) + ": not a row of numbers");
+    if (v.empty()) continue;
+    if (cols == 0) cols = static_cast<int>(v.size());
+    if ((cols != 2 && cols != 3) || static_cast<int>(v.size()) != cols)
+      s.fail("acceleration_file", path.string() + " line " + std::to_string(row) +
+                                      ": expected 2 or 3 columns (t a_x [a_y]) on every row");
+    c.acc_t.push_back(v[0]);
+    c.acc_x.push_back(v[1]);
+    if (cols == 3) c.acc_y.push_back(v[2]);
+  }
+  if (c.acc_t.size() < 2) s.fail("acceleration_file", path.string() + ": fewer than 2 rows");
+  if (c.acc_t.front() < 0) s.fail("acceleration_file", path.string() + ": negative time");
+}
+
+// trigger (b): an acceleration record at the FE base.
+void read_seismic(Section& s, LandslideSpec& c) {
+  if (!s.has("seismic_set") && !s.describing()) return;
+  c.seismic_set = s.text("seismic_set", std::nullopt,
+                         "seismic trigger: edge set of the FE base, declared absorbing in "
+                         "boundary, through whose dashpots the record enters (docs/theory.md "
+                         "eq. 3.21; the vertical components of a set held in y do not move)");
+  if (s.has("acceleration_file") || s.describing()) {
+    const std::string file = s.text("acceleration_file", std::nullopt,
+                                    "the record as a text file (relative to the case file): "
+                                    "columns t (s, after the settle stage), a_x, optionally a_y "
+                                    "(m/s^2), separated by blanks or commas; # starts a comment; "
+                                    "replaces acceleration_t, _x, _y");
+    if (!s.describing()) read_record(s, file, c);
+  }
+  if (!s.has("acceleration_file") || s.describing()) {
+    c.acc_t = s.real_list("acceleration_t", 2, Range::non_negative(), "s",
+                          "times of the record after the settle stage, increasing");
+    c.acc_x = s.real_list("acceleration_x", 2, Range::any(), "m/s^2",
+                          "outcrop acceleration, horizontal, at those times (the motion of the "
+                          "free surface of the rock without the model: twice the incident "
+                          "wave); zero before the first time and after the last");
+    if (s.has("acceleration_y") || s.describing())
+      c.acc_y = s.real_list("acceleration_y", 2, Range::any(), "m/s^2",
+                            "outcrop acceleration, vertical (default: none)");
+  }
+  if (s.describing()) return;
+  if (c.acc_x.size() != c.acc_t.size())
+    s.fail("acceleration_x", "must have as many entries as acceleration_t");
+  if (!c.acc_y.empty() && c.acc_y.size() != c.acc_t.size())
+    s.fail("acceleration_y", "must have as many entries as acceleration_t");
+  for (std::size_t k = 1; k < c.acc_t.size(); ++k)
+    if (!(c.acc_t[k] > c.acc_t[k - 1])) s.fail("acceleration_t", "times must increase strictly");
+}
+}  // namespace
+
+fem::GroundMotion seismic_ground_motion(const LandslideSpec& spec, std::vector<fem::Edge> edges) {
+  fem::GroundMotion g;
+  g.edges = std::move(edges);
+  // The record is zero before its first time and after its last.
+  auto velocity = [&](const std::vector<double>& a) {
+    std::vector<double> t{0.0}, v{0.0};
+    for (std::size_t k = 0; k < spec.acc_t.size(); ++k) {
+      if (spec.acc_t[k] > 0) {
+        t.push_back(spec.acc_t[k]);
+        v.push_back(a[k]);
+      } else {
+        v[0] = a[k];
+      }
+    }
+    if (spec.acc_t.front() > 0) {  // zero up to the first time, then the record
+      t.insert(t.begin() + 1, spec.acc_t.front() * (1 - 1e-12));
+      v.insert(v.begin() + 1, 0.0);
+    }
+    t.push_back(t.back() * (1 + 1e-12) + 1e-12);  // zero after the record
+    v.push_back(0.0);
+    return fem::TimeFunction::integrated(fem::TimeFunction::table(t, v), spec.settle.t);
+  };
+  g.vx = velocity(spec.acc_x);
+  if (!spec.acc_y.empty()) g.vy = velocity(spec.acc_y);
+  return g;
+}
 
 // settle, trigger, runout: the stages and measures of a landslide (cases/landslide).
 void read_landslide_sections(Section& root, LandslideSpec& c) {
@@ -67,6 +164,7 @@ void read_landslide_sections(Section& root, LandslideSpec& c) {
             s.fail("basal_friction_t", "times must increase strictly");
       }
     }
+    read_seismic(s, c);
     s.finish();
   }
   c.runout = root.has("runout") || root.describing();
@@ -149,6 +247,7 @@ void LandslideStages::end_settle(core::H5File& h5) {
   const RunoutState r = measure_runout(dem_, spec_.downslope, dem_.gravity, x_ref_);
   com0_ = r.com;
   const double ke_before = kinetic();
+  const double fs = basal_safety_factor();
   if (spec_.settle.t > 0 && spec_.settle.at_rest) {
     auto& q = dem_.particles;
     std::fill(q.vx.begin(), q.vx.end(), 0.0);
@@ -169,6 +268,7 @@ void LandslideStages::end_settle(core::H5File& h5) {
   h5.attribute("/meta", "settle_kinetic_ratio", ratio);
   h5.attribute("/meta", "settle_kinetic_removed", ke_before - ke_settled_);
   h5.attribute("/meta", "settle_bonds", bonds);
+  h5.attribute("/meta", "basal_fs", fs);
   std::fprintf(stderr,
                "[%s] start of the run at t = %.4g s: kinetic energy %.3g J/m = %.3g of the "
                "potential energy %.3g J/m (limit %.3g; %.3g J/m = %.3g of it removed by "
@@ -177,6 +277,10 @@ void LandslideStages::end_settle(core::H5File& h5) {
                spec_.settle.kinetic_ratio_max, ke_before - ke_settled_,
                (ke_before - ke_settled_) / std::max(r.potential, 1e-300),
                static_cast<long long>(bonds));
+  std::fprintf(stderr,
+               "[%s] basal factor of safety at the start of the run: %.4g (friction %.4g times "
+               "the normal forces over the tangential forces of the disk-edge contacts)\n",
+               label_.c_str(), fs, cp_.friction());
   if (spec_.settle.t > 0 && !(ratio <= spec_.settle.kinetic_ratio_max))
     throw RunError("at the end of the settle stage (t = " + core::fmt(t_settled_) +
                    " s) the kinetic energy is " + core::fmt(ratio) +
@@ -214,7 +318,44 @@ void LandslideStages::series(coupling::SurfaceOutput& out) const {
   for (const auto& [name, v] : row) out.series(name, v);
 }
 
+// F = mu sum f_n / sum |f_t| over the disk-edge contacts (docs/theory.md §7, eq. 7.3): the
+// factor the basal friction could be divided by before the base, loaded as it is, is at its
+// limit everywhere; a limit-equilibrium measure of the base, blind to the mass's own
+// strength (bonds, interlocking).
+double LandslideStages::basal_safety_factor() const {
+  double fn = 0, ft = 0;
+  for (const auto& c : cp_.contacts()) {
+    fn += std::max(0.0, c.fn);
+    ft += std::abs(c.ft);
+  }
+  return ft > 0 ? cp_.friction() * fn / ft : std::numeric_limits<double>::infinity();
+}
+
+void LandslideStages::check_onset(core::H5File& h5) {
+  if (onset_ || !settled_ || spec_.friction_t.size() < 2) return;
+  const auto& p = dem_.particles;
+  Vec2 mv = Vec2::Zero();
+  double m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mv += p.m[i] * Vec2(p.vx[i], p.vy[i]);
+    m += p.m[i];
+  }
+  if (!(mv.norm() > 0.05 * m)) return;
+  onset_ = true;
+  // Strength reduction by the trigger: F = mu(start of the trigger) / mu(onset).
+  const double fs = friction_.value(0.0) / cp_.friction();
+  h5.attribute("/meta", "onset_time", cp_.time());
+  h5.attribute("/meta", "onset_basal_mu", cp_.friction());
+  h5.attribute("/meta", "basal_fs_onset", fs);
+  std::fprintf(stderr,
+               "[%s] the mass moves (centre of mass at 0.05 m/s) at t = %.4g s, basal friction "
+               "%.4g: factor of safety by the strength loss %.4g (an upper bound: the mass "
+               "accelerates from rest while the friction still falls)\n",
+               label_.c_str(), cp_.time(), cp_.friction(), fs);
+}
+
 bool LandslideStages::stop_reached(core::H5File& h5) {
+  check_onset(h5);
   if (!settled_ || !(spec_.stop_kinetic_fraction > 0)) return false;
   const double ke = kinetic();
   ke_peak_ = std::max(ke_peak_, ke);
@@ -228,6 +369,50 @@ bool LandslideStages::stop_reached(core::H5File& h5) {
                "[%s] stop at t = %.4g s: kinetic energy %.3g J/m below %.3g of its peak %.3g J/m\n",
                label_.c_str(), cp_.time(), ke, spec_.stop_kinetic_fraction, ke_peak_);
   return true;
+}
+
+void LandslideStages::write_state(core::H5File& f, const std::string& g) const {
+  const std::vector<double> v = {settled_ ? 1.0 : 0.0,
+                                 t_settled_,
+                                 ke_settled_,
+                                 ke_peak_,
+                                 work_in0_,
+                                 balance0_,
+                                 run_mu_,
+                                 com0_.x(),
+                                 com0_.y(),
+                                 x_ref_.x(),
+                                 x_ref_.y(),
+                                 onset_ ? 1.0 : 0.0};
+  f.write(g + "/scalars", v, {v.size()});
+  f.write(g + "/initial_x", initial_.x, {initial_.x.size()});
+  f.write(g + "/initial_top", initial_.top, {initial_.top.size()});
+}
+
+void LandslideStages::restore(const core::H5File& f, const std::string& g) {
+  const auto v = f.read_doubles_exactly(g + "/scalars", 12);
+  settled_ = v[0] != 0;
+  t_settled_ = v[1];
+  ke_settled_ = v[2];
+  ke_peak_ = v[3];
+  work_in0_ = v[4];
+  balance0_ = v[5];
+  run_mu_ = v[6];
+  com0_ = Vec2(v[7], v[8]);
+  x_ref_ = Vec2(v[9], v[10]);
+  onset_ = v[11] != 0;
+  initial_.x = f.read_doubles(g + "/initial_x");
+  initial_.top = f.read_doubles(g + "/initial_top");
+  if (!settled_) {  // the settle stage's damping and friction, as start() set them
+    dem_.local_damping = spec_.settle.local_damping;
+    if (spec_.settle.basal_friction_deg >= 0)
+      cp_.set_friction(std::tan(spec_.settle.basal_friction_deg * std::acos(-1.0) / 180));
+    else if (!spec_.friction_t.empty())
+      cp_.set_friction(friction_mu());
+    return;
+  }
+  dem_.local_damping = run_damping_;
+  cp_.set_friction(spec_.friction_t.empty() ? run_mu_ : friction_mu());
 }
 
 void LandslideStages::finish(core::H5File& h5) const {

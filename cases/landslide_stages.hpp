@@ -18,6 +18,7 @@
 #include "core/params.hpp"
 #include "coupling/surface_coupling.hpp"
 #include "coupling/surface_output.hpp"
+#include "fem/loads.hpp"
 #include "fem/time_function.hpp"
 
 namespace fdem::cases {
@@ -36,17 +37,25 @@ struct SettleSpec {
 struct LandslideSpec {
   SettleSpec settle;
   std::vector<double> friction_t, friction_deg;  // basal friction angle vs time after settle
-  double stop_kinetic_fraction = 0;              // read with the "time" section
+  // Seismic trigger: outcrop acceleration record vs time after settle on an absorbing set.
+  std::string seismic_set;
+  std::vector<double> acc_t, acc_x, acc_y;
+  double stop_kinetic_fraction = 0;  // read with the "time" section
   bool runout = false;
   Vec2 downslope{1, 0};
   double deposit_bin = 0;  // 0: mean disk diameter
   bool active() const {
-    return settle.t > 0 || !friction_t.empty() || runout || stop_kinetic_fraction > 0;
+    return settle.t > 0 || !friction_t.empty() || !seismic_set.empty() || runout ||
+           stop_kinetic_fraction > 0;
   }
 };
 
 // Declares and reads the sections settle, trigger and runout.
 void read_landslide_sections(core::Section& root, LandslideSpec& spec);
+
+// The seismic trigger as a ground motion of its absorbing edges (docs/theory.md eq. 3.21):
+// the outcrop velocity, integral of the record, from the end of the settle stage on.
+fem::GroundMotion seismic_ground_motion(const LandslideSpec& spec, std::vector<fem::Edge> edges);
 
 class LandslideStages {
  public:
@@ -67,9 +76,18 @@ class LandslideStages {
   bool stop_reached(core::H5File& h5);
   // /final: the deposit profile at the end of the settle stage and now.
   void finish(core::H5File& h5) const;
+  // Checkpoints (fdem run --restart): the stage, the references of the measures, the peak
+  // kinetic energy; restore() replaces start() and sets the damping and friction of the
+  // stage reached.
+  void write_state(core::H5File& f, const std::string& group) const;
+  void restore(const core::H5File& f, const std::string& group);
 
  private:
   void end_settle(core::H5File& h5);
+  // Factor of safety of the base at the end of the settle stage (limit equilibrium).
+  double basal_safety_factor() const;
+  // Strength loss: the friction at which the mass starts to move (/meta basal_fs_onset).
+  void check_onset(core::H5File& h5);
   double kinetic() const;
   double friction_mu() const;
 
@@ -83,6 +101,7 @@ class LandslideStages {
   bool settled_ = false;
   double t_settled_ = 0, ke_settled_ = 0, ke_peak_ = 0, bin_ = 0;
   double work_in0_ = 0, balance0_ = 0, run_mu_ = 0;
+  bool onset_ = false;  // the mass has started to move (centre of mass faster than 0.05 m/s)
   Vec2 com0_ = Vec2::Zero(), x_ref_ = Vec2::Zero();
   DepositProfile initial_;
 };

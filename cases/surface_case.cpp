@@ -30,6 +30,7 @@
 #include "dem/dem_checkpoint.hpp"
 #include "fem/explicit_checkpoint.hpp"
 #include "fem/explicit_solver.hpp"
+#include "fem/geostatic.hpp"
 
 namespace fdem::cases {
 namespace {
@@ -45,6 +46,8 @@ struct SurfaceCase {
   std::string plane = "strain";
   Vec2 gravity{0, 0};
   double dt = 0, safety = 0.9, rayleigh_alpha = 0, rayleigh_beta = 0;
+  bool geostatic = false;  // explicit.start = geostatic
+  int geostatic_steps = 1;
   ParticlesSection particles;
   dem::ContactParams contact;  // disk-disk
   std::optional<double> skin;
@@ -92,6 +95,15 @@ SurfaceCase read_case(Section& root, const std::string& case_dir) {
         s.real("rayleigh_alpha", 0.0, Range::non_negative(), "1/s", "FE mass-proportional damping");
     c.rayleigh_beta = s.real("rayleigh_beta", 0.0, Range::non_negative(), "s",
                              "FE stiffness-proportional damping");
+    c.geostatic =
+        s.choice("start", {"rest", "geostatic"}, "rest",
+                 "FE start: rest (stress-free, it settles under gravity in the run) or geostatic "
+                 "(static equilibrium under gravity solved first, docs/theory.md eq. 3.22; the run "
+                 "starts from it at rest; sets with geostatic_only are then released)") ==
+        "geostatic";
+    c.geostatic_steps = static_cast<int>(
+        s.integer("geostatic_steps", 1, Range::closed(1, 1000),
+                  "load steps of the geostatic solve (gravity ramped; more for a plastic slope)"));
     s.finish();
   }
   // DEM region.
@@ -167,12 +179,21 @@ SurfaceCase read_case(Section& root, const std::string& case_dir) {
       throw InputError(root.file() +
                        ": $.coupling.bond: bonds need coupling.contact.bond_normal_strength and "
                        "bond_shear_strength > 0 (a bond of zero strength breaks at once)");
-    // The settle stage, the trigger clock and the stop's peak energy are not in the
-    // checkpoint layout yet.
-    if (c.landslide.active() && c.checkpoint_every > 0)
+    bool released = false;
+    for (const auto& b : c.boundary) released = released || b.geostatic_only;
+    if (released && !c.geostatic)
       throw InputError(root.file() +
-                       ": $.output.checkpoint_every: runs with a settle stage, a trigger or "
-                       "runout measures (cases/landslide) do not write checkpoints yet");
+                       ": $.boundary: a set with geostatic_only needs explicit.start = "
+                       "\"geostatic\" (its reaction comes from the geostatic solve)");
+    if (!c.landslide.seismic_set.empty()) {
+      bool absorbing = false;
+      for (const auto& b : c.boundary)
+        absorbing = absorbing || (b.type == "absorbing" && b.set == c.landslide.seismic_set);
+      if (!absorbing)
+        throw InputError(root.file() + ": $.trigger.seismic_set: \"" + c.landslide.seismic_set +
+                         "\" is not an absorbing set of $.boundary (the record enters through "
+                         "the dashpots of { \"type\": \"absorbing\", \"set\": ... })");
+    }
     if (c.landslide.settle.bond && !has_bond_strengths(c.contact))
       throw InputError(root.file() +
                        ": $.settle.bond: bonds need contact.bond_normal_strength and "
@@ -244,15 +265,48 @@ void check_health(const coupling::SurfaceCoupling& cp, const fem::ExplicitSolver
                    ": energy grows, the run is unstable");
 }
 
+// The geostatic state of the FE region (explicit.start = geostatic), or none.
+std::unique_ptr<fem::GeostaticState> geostatic_start(const SurfaceCase& c, const fem::FeModel& m,
+                                                     const std::string& path) {
+  if (!c.geostatic) return nullptr;
+  const fem::Loads held = build_loads(c.boundary, c.gravity, m.mesh(), GeostaticUse::Static);
+  auto g = std::make_unique<fem::GeostaticState>(fem::solve_geostatic(m, held, c.geostatic_steps));
+  std::fprintf(stderr,
+               "[%s] geostatic start: %d load step(s), %d linear solve(s), relative residual "
+               "%.3g\n",
+               fs::path(path).parent_path().filename().string().c_str(), g->steps, g->iterations,
+               g->residual);
+  return g;
+}
+
+// The loads of the run: the released sets' geostatic reactions, the seismic ground motion.
+fem::Loads run_loads(const SurfaceCase& c, const fem::FeModel& m, const fem::GeostaticState* g,
+                     const std::string& path) {
+  fem::Loads l =
+      build_loads(c.boundary, c.gravity, m.mesh(), g ? GeostaticUse::Run : GeostaticUse::Refuse);
+  if (g) {
+    const fem::Loads held = build_loads(c.boundary, c.gravity, m.mesh(), GeostaticUse::Static);
+    l.nodal_forces.push_back(
+        fem::released_reactions(*g, fem::AssembledLoads(m, held), fem::AssembledLoads(m, l)));
+  }
+  if (!c.landslide.seismic_set.empty())
+    l.ground.push_back(seismic_ground_motion(
+        c.landslide,
+        fem::edge_set(m.mesh(), c.landslide.seismic_set, path + ": $.trigger.seismic_set")));
+  return l;
+}
+
 void write_surface_checkpoint(const RunOptions& opts, coupling::SurfaceOutput& out,
                               const fem::ExplicitSolver& fe, const dem::DemSystem& dem,
-                              const coupling::SurfaceCoupling& cp, double scale) {
+                              const coupling::SurfaceCoupling& cp, double scale,
+                              const LandslideStages* slide) {
   core::write_run_checkpoint(opts.out_dir, "surface", cp.steps(), out.file(), out.xdmf_steps(),
                              [&](core::H5File& f) {
                                f.attribute("/checkpoint/run", "energy_scale", scale);
                                fem::write_explicit_state(f, "/checkpoint/fem", fe);
                                dem::write_system_state(f, "/checkpoint/dem", dem);
                                coupling::write_coupling_state(f, "/checkpoint/coupling", cp);
+                               if (slide) slide->write_state(f, "/checkpoint/landslide");
                              });
 }
 
@@ -280,6 +334,19 @@ double read_surface_checkpoint(const core::H5File& f, fem::ExplicitSolver& fe, d
   return f.read_double_attribute("/checkpoint/run", "energy_scale");
 }
 
+// The landslide stages of a checkpoint (written by a run of the same case).
+void restore_landslide(const core::H5File& f, LandslideStages& slide, const std::string& where) {
+  if (!f.exists("/checkpoint/landslide/scalars"))
+    throw InputError(where + ": " + f.path() +
+                     ": the checkpoint has no landslide stages (written by a case without "
+                     "settle, trigger or runout sections)");
+  try {
+    slide.restore(f, "/checkpoint/landslide");
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 std::string describe_surface_case() {
@@ -305,20 +372,18 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
   const std::string case_dir = fs::path(path).parent_path().string();
   Section sec(root, path);
   const SurfaceCase c = read_case(sec, case_dir.empty() ? "." : case_dir);
-  if (checkpoint && c.landslide.active())
-    throw InputError(where + ": " + opts.case_path +
-                     ": runs with a settle stage, a trigger or runout measures (cases/landslide) "
-                     "do not continue from checkpoints yet");
 
   // FE region. Its own step is replaced by the coupled one (SurfaceCouplingOptions::dt).
   auto model = build_fe_model(c.mesh, c.materials, c.plane, path);
-  const fem::Loads loads = build_loads(c.boundary, c.gravity, model->mesh());
+  const auto geo = geostatic_start(c, *model, path);
+  const fem::Loads loads = run_loads(c, *model, geo.get(), path);
   const std::vector<Probe> probes = make_probes(c.probes, model->mesh());
   fem::ExplicitOptions eo;
   eo.check_dt = false;  // checked below against the coupled limit, naming $.explicit.dt
   eo.rayleigh_alpha = c.rayleigh_alpha;
   eo.rayleigh_beta = c.rayleigh_beta;
   fem::ExplicitSolver fe(*model, loads, eo);
+  if (geo) fem::start_from_geostatic(*geo, fe);
 
   // DEM region.
   dem::DemSystem dem;
@@ -389,8 +454,14 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
       c.substeps, static_cast<long long>(dem.bonded_count()), static_cast<long long>(edge_bonds),
       static_cast<long long>(nsteps), omp_get_max_threads());
 
+  std::optional<LandslideStages> slide;
+  if (c.landslide.active())
+    slide.emplace(c.landslide, dem, *cp, c.local_damping, fe.dt(), opts.out_dir, label);
   double scale = energy_in_play(cp->energies());
-  if (checkpoint) scale = read_surface_checkpoint(*checkpoint, fe, dem, *cp, *model, where);
+  if (checkpoint) {
+    scale = read_surface_checkpoint(*checkpoint, fe, dem, *cp, *model, where);
+    if (slide) restore_landslide(*checkpoint, *slide, where);
+  }
   std::optional<coupling::SurfaceOutput> writer;
   if (checkpoint) {
     const core::OutputIndex index = core::read_output_index(*checkpoint);
@@ -403,11 +474,7 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
     writer.emplace(opts.out_dir, *model, path, opts.case_text, opts.threads);
   }
   coupling::SurfaceOutput& out = *writer;
-  std::optional<LandslideStages> slide;  // (no checkpoints: refused when reading the case)
-  if (c.landslide.active()) {
-    slide.emplace(c.landslide, dem, *cp, c.local_damping, fe.dt(), opts.out_dir, label);
-    slide->start(out.file());
-  }
+  if (slide && opts.restart.empty()) slide->start(out.file());
   auto series_row = [&] {
     write_series(out, *cp, fe, dem, probes);
     if (slide) slide->series(out);
@@ -442,10 +509,11 @@ int run_surface_case(const core::Json& root, const RunOptions& opts) {
       if (f_out) out.snapshot(fe, dem, *cp);
       progress.update(n, cp->time());
       if (c.checkpoint_every > 0 && n % c.checkpoint_every == 0 && n < nsteps)
-        write_surface_checkpoint(opts, out, fe, dem, *cp, scale);
+        write_surface_checkpoint(opts, out, fe, dem, *cp, scale, slide ? &*slide : nullptr);
       if (core::interrupted()) {
         // The checkpoint first: the outputs of the stop are not the uninterrupted run's.
-        if (n < nsteps && !slide) write_surface_checkpoint(opts, out, fe, dem, *cp, scale);
+        if (n < nsteps)
+          write_surface_checkpoint(opts, out, fe, dem, *cp, scale, slide ? &*slide : nullptr);
         if (!s_out) series_row();
         if (!f_out) out.snapshot(fe, dem, *cp);
         out.status("interrupted");

@@ -179,6 +179,39 @@ TEST(SurfaceRestart, DisksOnASlabContinueBitForBit) {
   expect_restart_bit_for_bit(fdem::cases::run_surface_case, slab().c_str(), 250, 1);
 }
 
+// The slab as a small landslide (cases/landslide): a geostatic start with the base released
+// to absorbing dashpots, a settle stage that ends in bonds, a strength-loss trigger and a
+// seismic record at the base, the runout measures; checkpoints before and after the end
+// of the settle stage.
+std::string slide(double settle_t) {
+  Json j = Json::parse(slab());
+  j["explicit"]["start"] = "geostatic";
+  j["explicit"]["rayleigh_alpha"] = 5;
+  j["boundary"] = Json::parse(R"([
+    { "type": "displacement", "set": "bottom", "component": "y", "value": 0 },
+    { "type": "displacement", "set": "bottom", "component": "x", "value": 0,
+      "geostatic_only": true },
+    { "type": "absorbing", "set": "bottom" }])");
+  j["contact"]["bond_normal_strength"] = 0.5;
+  j["contact"]["bond_shear_strength"] = 0.5;
+  j["settle"] = {{"t", settle_t},
+                 {"local_damping", 0.5},
+                 {"bond", true},
+                 {"kinetic_ratio_max", 1e9},
+                 {"basal_friction_deg", 40},
+                 {"at_rest", false}};
+  j["trigger"] = Json::parse(R"({ "basal_friction_t": [0, 0.01], "basal_friction_deg": [30, 10],
+    "seismic_set": "bottom", "acceleration_t": [0, 0.005, 0.01, 0.015],
+    "acceleration_x": [0, 30, -30, 0] })");
+  j["runout"] = Json::object();
+  return j.dump();
+}
+
+TEST(SurfaceRestart, LandslideStagesContinueBitForBit) {
+  expect_restart_bit_for_bit(fdem::cases::run_surface_case, slide(0.022).c_str(), 300, 1);
+  expect_restart_bit_for_bit(fdem::cases::run_surface_case, slide(0.035).c_str(), 300, 1);
+}
+
 // What a checkpoint that does not fit is refused with, before any output is written.
 std::string refusal(CaseRunner runner, const std::string& text, const std::string& restart,
                     const std::string& tag) {
