@@ -13,12 +13,15 @@
 
 namespace fdem::coupling::test {
 
-// Runs cases/landslide/<file> (its mesh path made absolute) on `threads` threads; returns
-// run.h5 of the output.
+// Runs cases/landslide/<file> (its mesh and record paths made absolute) on `threads` threads;
+// returns run.h5 of the output.
 inline std::string run_landslide(const std::string& file, int threads) {
   omp_set_num_threads(threads);
   core::Json j = core::load_json_file(kCases + "landslide/" + file);
   j["mesh"]["file"] = kCases + "landslide/" + j["mesh"]["file"].get<std::string>();
+  if (j.contains("trigger") && j["trigger"].contains("acceleration_file"))
+    j["trigger"]["acceleration_file"] =
+        kCases + "landslide/" + j["trigger"]["acceleration_file"].get<std::string>();
   auto o = fdem::test::write_case(j.dump(1), scratch("landslide_" + file), scratch("landslide"),
                                   threads);
   EXPECT_EQ(cases::run_surface_case(j, o), 0);
