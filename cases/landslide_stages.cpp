@@ -55,7 +55,7 @@ void read_seismic(Section& s, LandslideSpec& c) {
   c.seismic_set = s.text("seismic_set", std::nullopt,
                          "seismic trigger: edge set of the FE base, declared absorbing in "
                          "boundary, through whose dashpots the record enters (docs/theory.md "
-                         "eq. 3.21; the vertical components of a set held in y do not move)");
+                         "eq. 3.35; the vertical components of a set held in y do not move)");
   if (s.has("acceleration_file") || s.describing()) {
     const std::string file = s.text("acceleration_file", std::nullopt,
                                     "the record as a text file (relative to the case file): "

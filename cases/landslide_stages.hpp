@@ -53,7 +53,7 @@ struct LandslideSpec {
 // Declares and reads the sections settle, trigger and runout.
 void read_landslide_sections(core::Section& root, LandslideSpec& spec);
 
-// The seismic trigger as a ground motion of its absorbing edges (docs/theory.md eq. 3.21):
+// The seismic trigger as a ground motion of its absorbing edges (docs/theory.md eq. 3.35):
 // the outcrop velocity, integral of the record, from the end of the settle stage on.
 fem::GroundMotion seismic_ground_motion(const LandslideSpec& spec, std::vector<fem::Edge> edges);
 

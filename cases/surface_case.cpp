@@ -98,7 +98,7 @@ SurfaceCase read_case(Section& root, const std::string& case_dir) {
     c.geostatic =
         s.choice("start", {"rest", "geostatic"}, "rest",
                  "FE start: rest (stress-free, it settles under gravity in the run) or geostatic "
-                 "(static equilibrium under gravity solved first, docs/theory.md eq. 3.22; the run "
+                 "(static equilibrium under gravity solved first, docs/theory.md eq. 3.36; the run "
                  "starts from it at rest; sets with geostatic_only are then released)") ==
         "geostatic";
     c.geostatic_steps = static_cast<int>(

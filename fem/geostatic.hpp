@@ -1,5 +1,5 @@
 #pragma once
-// Geostatic start of an explicit run (docs/theory.md §3, eq. 3.22): the static equilibrium
+// Geostatic start of an explicit run (docs/theory.md §3, eq. 3.36): the static equilibrium
 // under gravity (and the other loads at t = 0) is solved by Newton-Raphson with the
 // supports of the static problem; the explicit run starts from that state at rest, so it
 // starts without a jolt. Supports that hold only the static problem (the far-field edges

@@ -85,7 +85,7 @@ AssembledLoads::AssembledLoads(const FeModel& model, const Loads& loads) {
   }
   for (const auto& nf : loads.nodal_forces) parts_.push_back({nf.scale, nf.dofs, nf.values});
   for (const auto& g : loads.ground) {
-    // Input force C_a v_g (eq. 3.21): one part per component of v_g, column k of each C_a.
+    // Input force C_a v_g (eq. 3.35): one part per component of v_g, column k of each C_a.
     const NodalDashpots d = lumped_dashpots(model, {g.edges});
     for (int k = 0; k < 2; ++k) {
       Part p;

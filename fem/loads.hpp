@@ -38,7 +38,7 @@ struct NodalForce {
   TimeFunction scale = TimeFunction::constant(1.0);
 };
 
-// A moving ground behind absorbing edges (docs/theory.md eq. 3.21): the dashpots of the
+// A moving ground behind absorbing edges (docs/theory.md eq. 3.35): the dashpots of the
 // edges pull towards the ground velocity v_g(t), F_a = -C_a (v_a - v_g), so the edges also
 // carry the input force C_a v_g(t). v_g is the outcrop velocity (twice the incident wave);
 // the edges must also be in Loads::absorbing (add_ground_motion does both).

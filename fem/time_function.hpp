@@ -15,7 +15,7 @@ class TimeFunction {
   static TimeFunction table(std::vector<double> t, std::vector<double> v);
   // The running integral of a table from t0: value(t) = int_t0^t a(s) ds (0 before t0),
   // e.g. a ground velocity from an acceleration record that starts at t0 (docs/theory.md
-  // eq. 3.21). Its integral() is exact too (Simpson's rule on the piecewise quadratic).
+  // eq. 3.35). Its integral() is exact too (Simpson's rule on the piecewise quadratic).
   static TimeFunction integrated(const TimeFunction& a, double t0);
 
   double value(double t) const;

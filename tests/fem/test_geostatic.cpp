@@ -1,4 +1,4 @@
-// Geostatic start (docs/theory.md eq. 3.22): a level elastic block on a fixed base with
+// Geostatic start (docs/theory.md eq. 3.36): a level elastic block on a fixed base with
 // rollers on its sides, under gravity. Closed form (plane strain, lateral strain zero):
 //   sigma_v = -rho g (H - y),  sigma_h = K0 sigma_v,  K0 = nu / (1 - nu).
 // Checked on element averages (exact for the linear variation; 1e-6 of rho g H), then the

@@ -1,4 +1,4 @@
-// Seismic input through absorbing edges (docs/theory.md eq. 3.21): a one-dimensional
+// Seismic input through absorbing edges (docs/theory.md eq. 3.35): a one-dimensional
 // plane-strain column (every node held vertically, so only vertical SV waves) on a
 // compliant base, its dashpots driven by an outcrop velocity v_g(t). Closed forms:
 //   homogeneous column: the free surface moves with the outcrop motion delayed by H / c_s,
