@@ -178,6 +178,19 @@ void read_solve(Section& r, Fe2Spec& c) {
     s.fail("accept_unbalanced", "must be 0 (off) or >= tol_unbalanced");
   o.p_floor = s.real("p_floor", 0.0, Range::non_negative(), "Pa",
                      "smallest pressure used in the inertia number");
+  c.rve.iterate_tolerance = s.real(
+      "iterate_tolerance", 0.0, Range::non_negative(), "",
+      "unbalanced force ratio that ends the solves of Newton iterates; the converged iterate is "
+      "confirmed at tol_unbalanced, continuing the relaxation (0: every solve at tol_unbalanced)");
+  if (!s.describing() && c.rve.iterate_tolerance > 0 && c.rve.iterate_tolerance < o.tol_unbalanced)
+    s.fail("iterate_tolerance", "must be 0 (off) or >= tol_unbalanced");
+  const std::string warm = s.choice(
+      "warm_start", {"off", "iterates", "path"}, "off",
+      "an iterate's solve starts from the point's last iterate of the step when it continues it "
+      "(no unloading): the converged iterate confirmed by a solve from the converged state "
+      "(iterates), or kept once relaxed to tol_unbalanced (path)");
+  using WS = fe2::RveMaterialOptions::WarmStart;
+  c.rve.warm_start = warm == "path" ? WS::Path : warm == "iterates" ? WS::Iterates : WS::Off;
   s.finish();
 }
 

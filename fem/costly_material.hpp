@@ -22,6 +22,10 @@ class CostlyMaterial : public Material {
   // increment may reuse it); then the residual is checked again.
   virtual bool predicted() const = 0;
   virtual void set_exact(bool on) const = 0;
+  // A new attempt at a load step begins (the first, or the retry after a cut): what a
+  // material remembers of the iterates of an earlier attempt no longer applies (the FE²
+  // warm starts from a point's last iterate).
+  virtual void begin_attempt() const {}
 };
 
 }  // namespace fdem::fem

@@ -192,6 +192,7 @@ bool NewtonSolver::try_step(double dt, double dq, NewtonStepReport& rep) {
     rep.stalled = false;
     return true;
   }
+  for (const CostlyMaterial* mat : model_->costly_materials()) mat->begin_attempt();
   if (!predict(a, dt, dq)) return false;
   for (int it = 1; it <= opt_.max_iterations; ++it) {
     const auto t0 = Clock::now();

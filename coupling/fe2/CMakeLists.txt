@@ -6,6 +6,7 @@ fdem_library(fe2
   rve_solve.cpp
   rve_tangent.cpp
   rve_preparation.cpp
+  rve_iterate_start.cpp
   rve_material.cpp
   rve_cache.cpp
   rve_source.cpp

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "coupling/fe2/rve_iterate_start.hpp"
 #include "coupling/fe2/rve_symmetry.hpp"
 #include "coupling/fe2/rve_tangent.hpp"
 
@@ -141,6 +142,11 @@ void RveMaterial::attach(const fem::FeModel& model, std::span<fem::MaterialState
   st.shortcut_error.assign(np, 0.0);
   st.pending_dH.assign(np, Mat2::Zero());
   st.predictions.assign(np, 0);
+  st.inexact.assign(np, 0);
+  st.fresh.assign(np, 0);
+  st.loose.assign(np, 0);
+  st.warm_solves.assign(np, 0);
+  st.continued_solves.assign(np, 0);
   point_image_.clear();
   if (images_.size() > 1) {
     point_image_.resize(np);
@@ -185,8 +191,9 @@ void RveMaterial::restore(std::int64_t k, const RveSnapshot& snap, const RvePoin
 }
 
 Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
-                        std::int64_t broken_before, std::int64_t bonds) const {
-  const auto rep = solve_increment(s, dH, options_.solve, sc);
+                        std::int64_t broken_before, std::int64_t bonds,
+                        const RveSolveOptions& o) const {
+  const auto rep = solve_increment(s, dH, o, sc);
   info.ok = rep.ok;
   info.loose = rep.loose;
   info.failure.clear();
@@ -194,6 +201,7 @@ Mat2 RveMaterial::solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, R
   info.unbalanced = rep.unbalanced;
   info.inertia = rep.inertia;
   info.steps = rep.deform_steps + rep.relax_steps;
+  info.relax_steps = rep.relax_steps;
   info.coordination = coordination(s);
   info.broken_fraction =
       bonds > 0 ? static_cast<double>(broken_before + s.broken_bonds()) / static_cast<double>(bonds)
@@ -224,6 +232,7 @@ fem::MaterialResponse RveMaterial::respond(const Mat2& dH, const fem::MaterialSt
   if (dH.isZero(0.0)) {
     // The converged state is in equilibrium: the response is known without a solve.
     trial.regime = 0;
+    st.inexact[k] = 0;
     r.stress = converged.stress.head<3>();
     r.tangent = st.conv_info[k].tangent;
     info = st.conv_info[k];
@@ -245,12 +254,13 @@ fem::MaterialResponse RveMaterial::respond(const Mat2& dH, const fem::MaterialSt
   // The Newton solver's second call of an iteration (same increment, now with the tangent):
   // the stress and the trial snapshot of the first call stand.
   // So is a confirmation (exact) call for a point solved at this increment already.
-  const bool reuse =
-      (want_tangent || exact) && st.trial_valid[k] && (st.trial_dH[k].array() == dH.array()).all();
+  // (An inexact solve, loose or warm, is not a confirmation.)
+  const bool reuse = (want_tangent || exact) && st.trial_valid[k] && !(exact && st.inexact[k]) &&
+                     (st.trial_dH[k].array() == dH.array()).all();
   Mat2 sig;
   if (reuse) {
     sig = st.trial_stress[k];
-  } else if (!solve_point(k, dH, converged, was_predicted, sig)) {
+  } else if (!solve_point(k, dH, converged, was_predicted, exact, sig)) {
     r.ok = false;
     return r;
   }
@@ -303,15 +313,38 @@ fem::MaterialResponse RveMaterial::predict(std::int64_t k, const Mat2& dH,
 }
 
 bool RveMaterial::solve_point(std::int64_t k, const Mat2& dH, const fem::MaterialState& converged,
-                              bool was_predicted, Mat2& sig) const {
+                              bool was_predicted, bool exact, Mat2& sig) const {
   Store& st = *store_;
   const int tid = omp_get_thread_num();
   dem::DemSystem& w = st.work[tid];
   RvePointInfo& info = st.trial_info[k];
+  // Where this solve starts and at which tolerance (rve_iterate_start.hpp, eq. 6.8).
+  const double loose_tol = options_.iterate_tolerance;
+  const bool loose = !exact && loose_tol > options_.solve.tol_unbalanced;
+  using WS = RveMaterialOptions::WarmStart;
+  const bool keep_path = options_.warm_start == WS::Path;
+  const LastIterate last{st.trial_valid[k] != 0, st.fresh[k] != 0, st.loose[k] != 0,
+                         st.trial_dH[k]};
+  const IterateStart start =
+      iterate_start(last, dH, exact, options_.warm_start != WS::Off, keep_path);
+  RveSolveOptions o = options_.solve;
+  if (loose) o.tol_unbalanced = loose_tol;
+  std::int64_t broken_before = st.conv_snap[k].broken_bonds;
+  Mat2 d = dH;
+  const double inertia_before = info.inertia;
+  if (start == IterateStart::Converged) {
+    w = st.conv[k];  // copy-assignment reuses the workspace's buffers
+  } else {
+    // The last iterate's state (its snapshot; the workspace may hold another point's RVE).
+    broken_before = st.trial[k].broken_bonds;
+    d = start == IterateStart::Continue ? Mat2::Zero() : increment_from(st.trial_dH[k], dH);
+    if (start == IterateStart::Continue)
+      o.max_relax_steps = std::max<std::int64_t>(1, o.max_relax_steps - info.relax_steps);
+    w = build_rve(st.trial[k], options_.model);
+  }
   st.trial_valid[k] = 0;
-  w = st.conv[k];  // copy-assignment reuses the workspace's buffers
-  try {            // nothing may leave the parallel loop: a DEM blow-up is a failed update
-    sig = solve(w, dH, info, st.scratch[tid], st.conv_snap[k].broken_bonds, image(k).bonds);
+  try {  // nothing may leave the parallel loop: a DEM blow-up is a failed update
+    sig = solve(w, d, info, st.scratch[tid], broken_before, image(k).bonds, o);
   } catch (const std::exception& e) {
     info.ok = false;
     info.failure = e.what();
@@ -319,22 +352,38 @@ bool RveMaterial::solve_point(std::int64_t k, const Mat2& dH, const fem::Materia
   }
   ++st.solves[k];
   st.dem_steps[k] += info.steps;
-  take_snapshot(w, st.conv_snap[k].broken_bonds + w.broken_bonds(), st.trial[k]);
+  if (start == IterateStart::LastIterate) ++st.warm_solves[k];
+  if (start == IterateStart::Continue) {
+    ++st.continued_solves[k];
+    info.inertia = inertia_before;  // the deformation was that of the continued solve
+  }
+  if (start != IterateStart::Continue) st.fresh[k] = start == IterateStart::Converged;
+  st.loose[k] = loose;
+  st.inexact[k] = loose || (start == IterateStart::LastIterate && !keep_path);
+  take_snapshot(w, broken_before + w.broken_bonds(), st.trial[k]);
   st.trial_dH[k] = dH;
   st.trial_stress[k] = sig;
   st.trial_valid[k] = 1;
-  if (options_.shortcut_tolerance > 0) {
-    // Was this solve linear? (the shortcut's S, no bond broken)
-    const Vec3 lin_eps = engineering_strain(dH);
-    const Vec3 lin = converged.stress.head<3>() + image(k).S * lin_eps;
-    const double err = (voigt4(sig).head<3>() - lin).norm();
-    if (was_predicted)  // a confirmation: how far the prediction was
-      st.shortcut_error[k] = std::max(st.shortcut_error[k], err / std::max(lin.norm(), 1e-300));
-    const double scale = converged.stress.head<3>().norm();
-    st.linear[k] = info.ok && w.broken_bonds() == 0 && err <= options_.shortcut_tolerance * scale;
-    st.linear_reach[k] = lin_eps.norm();
-  }
+  if (options_.shortcut_tolerance > 0)
+    check_linear(k, dH, sig, converged, was_predicted,
+                 broken_before + w.broken_bonds() - st.conv_snap[k].broken_bonds);
   return true;
+}
+
+// Linear shortcut: was this solve linear (the shortcut's S, no bond broken since the
+// converged state)? A confirmation of a prediction records how far the prediction was.
+void RveMaterial::check_linear(std::int64_t k, const Mat2& dH, const Mat2& sig,
+                               const fem::MaterialState& converged, bool was_predicted,
+                               std::int64_t broken) const {
+  Store& st = *store_;
+  const Vec3 lin_eps = engineering_strain(dH);
+  const Vec3 lin = converged.stress.head<3>() + image(k).S * lin_eps;
+  const double err = (voigt4(sig).head<3>() - lin).norm();
+  if (was_predicted)
+    st.shortcut_error[k] = std::max(st.shortcut_error[k], err / std::max(lin.norm(), 1e-300));
+  const double scale = converged.stress.head<3>().norm();
+  st.linear[k] = st.trial_info[k].ok && broken == 0 && err <= options_.shortcut_tolerance * scale;
+  st.linear_reach[k] = lin_eps.norm();
 }
 
 void RveMaterial::secant_tangent(std::int64_t k, const Mat2& dH, const Mat2& sig,
@@ -403,11 +452,13 @@ bool RveMaterial::perturbation_tangent(std::int64_t k, const Mat2& dH, const Mat
 void RveMaterial::commit(const fem::MaterialState& trial, fem::MaterialState& converged) const {
   const std::int64_t k = trial.slot;
   Store& st = *store_;
-  if (has(k) && trial.regime == 1 && st.pending[k]) {
-    // A predicted point committed without a confirmation (NewtonSolver confirms before it
-    // accepts an iterate; another driver may not): its real solve becomes the state.
+  if (has(k) && trial.regime == 1 && (st.pending[k] || st.inexact[k])) {
+    // A predicted or inexact point committed without a confirmation (NewtonSolver confirms
+    // before it accepts an iterate; another driver may not): its exact solve becomes the
+    // state.
     fem::MaterialState solved;
-    if (!respond(st.pending_dH[k], converged, solved, false, true).ok) {
+    const Mat2& dH = st.pending[k] ? st.pending_dH[k] : st.trial_dH[k];
+    if (!respond(dH, converged, solved, false, true).ok) {
       st.new_step(k);  // no real state to commit: the point keeps its converged one
       return;
     }
@@ -465,8 +516,26 @@ std::vector<std::int64_t> RveMaterial::settle(std::span<fem::MaterialState> stat
 bool RveMaterial::predicted() const {
   for (auto v : store_->pending)
     if (v) return true;
+  for (auto v : store_->inexact)
+    if (v) return true;
   return false;
 }
+
+void RveMaterial::begin_attempt() const {
+  // The iterates of a cut attempt are no start for the solves of the next one.
+  Store& st = *store_;
+  if (options_.warm_start == RveMaterialOptions::WarmStart::Off &&
+      !(options_.iterate_tolerance > 0))
+    return;
+  std::fill(st.fresh.begin(), st.fresh.end(), 0);
+  std::fill(st.loose.begin(), st.loose.end(), 0);
+  std::fill(st.inexact.begin(), st.inexact.end(), 0);
+  std::fill(st.trial_valid.begin(), st.trial_valid.end(), 0);
+}
+
+std::int64_t RveMaterial::warm_solves() const { return total(store_->warm_solves); }
+
+std::int64_t RveMaterial::continued_solves() const { return total(store_->continued_solves); }
 
 std::int64_t RveMaterial::predictions() const { return total(store_->predictions); }
 

@@ -74,16 +74,31 @@ struct RveMaterialOptions {
   // the cell turns with the packing (rotated_image), so no direction of the macro problem
   // is special (the 8 images keep the cell's sides on the axes).
   int rotation_angles = 0;
+  // Cheaper iterates (docs/theory.md §6, "Iterates and confirmations"; rve_iterate_start.hpp).
+  // Only the converged state of a step must be a solve from the converged state of the
+  // last step at solve.tol_unbalanced; the iterates before it only steer Newton. With
+  // iterate_tolerance > 0 an iterate's solve stops at that (looser) unbalanced force ratio;
+  // with warm_start an iterate's solve starts from the point's last iterate of the step
+  // (increment (I + dH)(I + dH_last)^-1 - I) when it continues it (no unloading). Either
+  // makes the point's update inexact: the Newton solver confirms a converged iterate with
+  // exact updates (CostlyMaterial::set_exact), which continue the relaxation of an
+  // iterate solved from the converged state at the same increment, or solve afresh.
+  // Path: a warm iterate relaxed to solve.tol_unbalanced is exact (the state reached along
+  // the step's iterates, which continue each other, is kept; no fresh confirmation).
+  double iterate_tolerance = 0;  // 0: every solve at solve.tol_unbalanced
+  enum class WarmStart { Off, Iterates, Path };
+  WarmStart warm_start = WarmStart::Off;
 };
 
 // Per-Gauss-point internal variables (output, failure report).
 struct RvePointInfo {
   Mat3 tangent = Mat3::Zero();
-  double coordination = 0;     // 2 contacts / disks
-  double broken_fraction = 0;  // broken bonds / bonds of the prepared RVE
-  double unbalanced = 0;       // unbalanced force ratio at the end of the solve
-  double inertia = 0;          // inertia number of the deformation phase
-  std::int64_t steps = 0;      // DEM steps of the solve (deformation + relaxation)
+  double coordination = 0;       // 2 contacts / disks
+  double broken_fraction = 0;    // broken bonds / bonds of the prepared RVE
+  double unbalanced = 0;         // unbalanced force ratio at the end of the solve
+  double inertia = 0;            // inertia number of the deformation phase
+  std::int64_t steps = 0;        // DEM steps of the solve (deformation + relaxation)
+  std::int64_t relax_steps = 0;  // of which relaxation (a continued solve's budget)
   bool ok = true;
   bool loose = false;   // accepted by solve.accept_unbalanced (above tol_unbalanced)
   std::string failure;  // why the last update failed (empty if ok)
@@ -113,6 +128,7 @@ class RveMaterial final : public fem::CostlyMaterial {
   bool tangent_on_demand() const override { return options_.tangent == TangentKind::Perturbation; }
   bool predicted() const override;
   void set_exact(bool on) const override { store_->exact = on; }
+  void begin_attempt() const override;
   double density() const override { return options_.density; }
   double wave_modulus() const override { return initial_info().tangent(0, 0); }
 
@@ -168,6 +184,10 @@ class RveMaterial final : public fem::CostlyMaterial {
   // Linear shortcut: predicted updates since attach, and the largest deviation of a
   // confirming real solve from its prediction (relative to the stress) since the last call.
   std::int64_t predictions() const;
+  // Cheaper iterates: solves started from a point's last iterate (warm_start), and
+  // confirmations that continued an iterate's relaxation (iterate_tolerance), since attach.
+  std::int64_t warm_solves() const;
+  std::int64_t continued_solves() const;
   double take_shortcut_error();
 
   // The stand-alone solve of one RVE (what update() does for one Gauss point): from
@@ -179,9 +199,13 @@ class RveMaterial final : public fem::CostlyMaterial {
   }
 
  private:
-  // solve() of a point whose packing has `bonds` bonds.
+  // solve() of a point whose packing has `bonds` bonds, with the solve options `o`.
   Mat2 solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
-             std::int64_t broken_before, std::int64_t bonds) const;
+             std::int64_t broken_before, std::int64_t bonds, const RveSolveOptions& o) const;
+  Mat2 solve(dem::DemSystem& s, const Mat2& dH, RvePointInfo& info, RveScratch& sc,
+             std::int64_t broken_before, std::int64_t bonds) const {
+    return solve(s, dH, info, sc, broken_before, bonds, options_.solve);
+  }
   // update() with the exact flag explicit (commit of an unconfirmed prediction).
   fem::MaterialResponse respond(const Mat2& dH, const fem::MaterialState& converged,
                                 fem::MaterialState& trial, bool want_tangent, bool exact) const;
@@ -194,7 +218,10 @@ class RveMaterial final : public fem::CostlyMaterial {
   fem::MaterialResponse predict(std::int64_t k, const Mat2& dH, const fem::MaterialState& converged,
                                 fem::MaterialState& trial) const;
   bool solve_point(std::int64_t k, const Mat2& dH, const fem::MaterialState& converged,
-                   bool was_predicted, Mat2& sig) const;
+                   bool was_predicted, bool exact, Mat2& sig) const;
+  void check_linear(std::int64_t k, const Mat2& dH, const Mat2& sig,
+                    const fem::MaterialState& converged, bool was_predicted,
+                    std::int64_t broken) const;
   bool trial_tangent(std::int64_t k, const Mat2& dH, const Mat2& sig,
                      const fem::MaterialState& converged, bool solved, bool want_tangent) const;
   void secant_tangent(std::int64_t k, const Mat2& dH, const Mat2& sig,
@@ -219,10 +246,16 @@ class RveMaterial final : public fem::CostlyMaterial {
     // and secant tangents) no longer apply.
     void new_step(std::int64_t k) {
       trial_valid[k] = step_tangent[k] = secant_valid[k] = linear[k] = pending[k] = 0;
+      inexact[k] = fresh[k] = loose[k] = 0;
     }
     // Linear shortcut: linear[k] the step's solve was linear (up to strain norm
     // linear_reach[k]); pending[k] the last update was a prediction at pending_dH[k].
     std::vector<char> linear, pending;
+    // Cheaper iterates: inexact[k] the last update is not an exact solve (a loose or warm
+    // one); fresh[k] the last solve started from the converged state (its relaxation can
+    // be continued to the tight tolerance).
+    std::vector<char> inexact, fresh, loose;                  // loose[k]: at iterate_tolerance
+    std::vector<std::int64_t> warm_solves, continued_solves;  // per slot
     std::vector<double> linear_reach, shortcut_error;
     std::vector<Mat2> pending_dH;
     std::vector<std::int64_t> predictions;

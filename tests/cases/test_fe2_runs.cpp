@@ -135,6 +135,26 @@ TEST(Fe2Runs, RestartEqualsUninterruptedRunAndThreadsDoNotMatter) {
   EXPECT_GT(umax, 0.0);  // something happened
 }
 
+// Cheaper iterates (loose, warm along the path; docs/theory.md §6): warm starts live
+// within a step, so a restart still gives the same bits, and so do 2 threads.
+TEST(Fe2Runs, CheaperIteratesRestartBitForBitAndThreadsDoNotMatter) {
+  core::Json j = small_case();
+  j["rve"]["solve"]["iterate_tolerance"] = 1e-3;
+  j["rve"]["solve"]["warm_start"] = "path";
+  ASSERT_EQ(run(j, "iterates", 1), 0);
+  share_prepared_rve("iterates", "iterates_restart");
+  ASSERT_EQ(run(j, "iterates_restart", 1, kDir + "/iterates/checkpoint_2.h5"), 0);
+  ASSERT_EQ(run(j, "iterates_2threads", 2), 0);
+  const auto a = last_fields("iterates"), b = last_fields("iterates_restart"),
+             c = last_fields("iterates_2threads");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], b[i]) << "restart differs at entry " << i;
+    EXPECT_EQ(a[i], c[i]) << "2 threads differ at entry " << i;
+  }
+}
+
 TEST(Fe2Runs, RestartInItsOwnFolderKeepsTheEarlierOutput) {
   // Continued in its own folder, a restart writes a new run.h5 from its step on; the run it
   // continues keeps its whole history in before_restart_<step>/ (it was overwritten).
