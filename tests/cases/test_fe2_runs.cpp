@@ -141,9 +141,10 @@ TEST(Fe2Runs, CheaperIteratesRestartBitForBitAndThreadsDoNotMatter) {
   core::Json j = small_case();
   j["rve"]["solve"]["iterate_tolerance"] = 1e-3;
   j["rve"]["solve"]["warm_start"] = "path";
-  // The residual tolerance of the FE² cases: at 1e-4 of the force the stress scatter of
-  // iterates relaxed to 1e-3 keeps every iterate above it and the step is cut to dt_min.
+  // The tolerances of the FE² cases: at 1e-4 (force and correction) the stress scatter of
+  // iterates relaxed to 1e-3 keeps every iterate above them and the step is cut to dt_min.
   j["static"]["tol_residual"] = 3e-3;
+  j["static"]["tol_displacement"] = 1.0;
   ASSERT_EQ(run(j, "iterates", 1), 0);
   share_prepared_rve("iterates", "iterates_restart");
   ASSERT_EQ(run(j, "iterates_restart", 1, kDir + "/iterates/checkpoint_2.h5"), 0);
