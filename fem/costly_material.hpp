@@ -25,6 +25,10 @@ class CostlyMaterial : public Material {
   virtual void set_exact(bool on) const = 0;
   // Updates spread over processes (point_exchange.hpp); nullptr: this process computes all.
   virtual const PointExchange* exchange() const { return nullptr; }
+  // A new attempt at a load step begins (the first, or the retry after a cut): what a
+  // material remembers of the iterates of an earlier attempt no longer applies (the FE²
+  // warm starts from a point's last iterate).
+  virtual void begin_attempt() const {}
 };
 
 }  // namespace fdem::fem
