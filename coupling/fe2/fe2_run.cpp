@@ -213,11 +213,11 @@ int Fe2Run::complete() {
     out_->series("wall_time", wall);
     out_->status("completed");
     out_->close();
-    std::fprintf(stderr, "[%s] done in %.1f s: %lld RVE solves (%lld warm, %lld continued), %lld DEM steps",
-                 o_.label.c_str(), wall, static_cast<long long>(mat_.solves()),
-                 static_cast<long long>(mat_.warm_solves()),
-                 static_cast<long long>(mat_.continued_solves()),
-                 static_cast<long long>(mat_.dem_steps()));
+    std::fprintf(
+        stderr, "[%s] done in %.1f s: %lld RVE solves (%lld warm, %lld continued), %lld DEM steps",
+        o_.label.c_str(), wall, static_cast<long long>(mat_.solves()),
+        static_cast<long long>(mat_.warm_solves()), static_cast<long long>(mat_.continued_solves()),
+        static_cast<long long>(mat_.dem_steps()));
     if (core::mpi::size() > 1)
       std::fprintf(stderr, " on %d ranks (%lld RVE moves)", core::mpi::size(), moved);
     std::fprintf(stderr, "; %s/run.h5 (+ run.xmf, rve.h5)\n", o_.out_dir.c_str());
