@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/bench_args.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "coupling/bridging/bridging_coupling.hpp"
@@ -121,28 +122,11 @@ struct Problem {
   }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 std::vector<double> short_run(int threads, long steps) {
   omp_set_num_threads(threads);
   Problem pb;
   for (long n = 0; n < steps; ++n) pb.coupling->step();
   return pb.state();
-}
-
-long integer_arg(int argc, char** argv, int& k) {
-  const std::string o = argv[k];
-  if (k + 1 >= argc) throw InputError("fdem bench bridging: " + o + " needs a value");
-  const std::string v = argv[++k];
-  try {
-    std::size_t used = 0;
-    const long x = std::stol(v, &used);
-    if (used == v.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw InputError("fdem bench bridging: " + o + " needs an integer, got \"" + v + "\"");
 }
 
 }  // namespace
@@ -152,11 +136,11 @@ int bench_bridging(int argc, char** argv) {
   for (int k = 0; k < argc; ++k) {
     const std::string o = argv[k];
     if (o == "--threads")
-      a.threads = static_cast<int>(integer_arg(argc, argv, k));
+      a.threads = static_cast<int>(bench_integer_arg("bridging", argc, argv, k));
     else if (o == "--steps")
-      a.steps = integer_arg(argc, argv, k);
+      a.steps = bench_integer_arg("bridging", argc, argv, k);
     else if (o == "--warmup")
-      a.warmup = integer_arg(argc, argv, k);
+      a.warmup = bench_integer_arg("bridging", argc, argv, k);
     else if (o == "--no-thread-check")
       a.check_threads = false;
     else if (o == "--help" || o == "-h") {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cases/bench_args.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "dem/dem_system.hpp"
@@ -124,15 +125,7 @@ int bench_dem(int argc, char** argv) {
       if (k + 1 >= argc) throw InputError("fdem bench dem: " + o + " needs a value");
       return argv[++k];
     };
-    auto integer = [&](const std::string& v) {
-      try {
-        std::size_t used = 0;
-        const long x = std::stol(v, &used);
-        if (used == v.size()) return x;
-      } catch (const std::exception&) {
-      }
-      throw InputError("fdem bench dem: " + o + " needs an integer, got \"" + v + "\"");
-    };
+    auto integer = [&](const std::string& v) { return bench_integer("dem", o, v); };
     if (o == "--particles")
       a.particles = static_cast<int>(integer(next()));
     else if (o == "--threads")

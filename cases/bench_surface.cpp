@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/bench_args.hpp"
 #include "cases/run_options.hpp"
 #include "core/error.hpp"
 #include "coupling/surface_coupling.hpp"
@@ -130,10 +131,6 @@ struct Problem {
   }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 struct Timing {
   double step = 0, detect = 0, interface = 0, fe_dt = 0, dem_dt = 0;
   std::size_t disks = 0, elements = 0, edges = 0, candidates = 0;
@@ -207,17 +204,7 @@ int bench_surface(int argc, char** argv) {
   BenchArgs a;
   for (int k = 0; k < argc; ++k) {
     const std::string o = argv[k];
-    auto integer = [&]() -> long {
-      if (k + 1 >= argc) throw InputError("fdem bench surface: " + o + " needs a value");
-      const std::string v = argv[++k];
-      try {
-        std::size_t used = 0;
-        const long x = std::stol(v, &used);
-        if (used == v.size()) return x;
-      } catch (const std::exception&) {
-      }
-      throw InputError("fdem bench surface: " + o + " needs an integer, got \"" + v + "\"");
-    };
+    auto integer = [&] { return bench_integer_arg("surface", argc, argv, k); };
     if (o == "--threads")
       a.threads = static_cast<int>(integer());
     else if (o == "--steps")
